@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(orthorl VERSION 0.1.0 LANGUAGES CXX)
+
+# Options people change: native code generation (recorded in every run's metadata).
+option(ORTHORL_NATIVE "Compile with -march=native" ON)
+option(ORTHORL_BUILD_TESTS "Build the doctest suites" ON)
+option(ORTHORL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# One INTERFACE target carries warnings and the code-generation flags for every module.
+add_library(orthorl_options INTERFACE)
+add_library(orthorl::options ALIAS orthorl_options)
+target_compile_options(orthorl_options INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_definitions(orthorl_options INTERFACE EIGEN_DONT_PARALLELIZE
+  ORTHORL_NATIVE=$<BOOL:${ORTHORL_NATIVE}>)
+if(ORTHORL_NATIVE)
+  target_compile_options(orthorl_options INTERFACE -march=native)
+endif()
+target_link_libraries(orthorl_options INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# Build facts every output records (compiler, flags, commit).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE ORTHORL_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ORTHORL_GIT_COMMIT)
+  set(ORTHORL_GIT_COMMIT unknown)
+endif()
+
+add_subdirectory(tensor)
+add_subdirectory(envs)
+if(ORTHORL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ORTHORL_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,97 @@
+#include "envs/minatar/minatar_env.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace orthorl::envs {
+
+MinAtarEnv::MinAtarEnv(std::string id, int channels, std::vector<int> minimal_actions,
+                       const std::vector<std::string>& channel_names, const MinAtarOptions& opt)
+    : ramping_(opt.difficulty_ramping),
+      id_(std::move(id)),
+      channels_(channels),
+      channel_names_(channel_names),
+      sticky_(opt.sticky_action_prob),
+      max_steps_(opt.max_episode_steps) {
+  if (!(opt.sticky_action_prob >= 0 && opt.sticky_action_prob <= 1))
+    throw std::invalid_argument(id_ + ": sticky_action_prob must be in [0, 1], got " +
+                                std::to_string(opt.sticky_action_prob));
+  if (opt.max_episode_steps < 0)
+    throw std::invalid_argument(id_ + ": max_episode_steps must be >= 0 (0 = no cap), got " +
+                                std::to_string(opt.max_episode_steps));
+  if (opt.minimal_action_set) {
+    action_map_ = std::move(minimal_actions);
+  } else {
+    action_map_ = {kNoop, kLeft, kUp, kRight, kDown, kFire};
+  }
+  const int n = kGrid * kGrid * channels_;
+  obs_space_ = Space::box({kGrid, kGrid, channels_}, std::vector<double>(n, 0.0),
+                          std::vector<double>(n, 1.0), "bool");
+  action_space_ = Space::discrete(int(action_map_.size()));
+}
+
+void MinAtarEnv::reset(std::optional<uint64_t> seed, std::span<float> obs) {
+  if (seed) rng_ = Rng(*seed);
+  game_reset();
+  t_ = 0;
+  started_ = true;
+  ended_ = false;
+  observe(obs);
+}
+
+StepResult MinAtarEnv::step(int action, std::span<float> obs) {
+  if (!started_) throw std::logic_error(id_ + ": step() before reset()");
+  if (ended_) throw std::logic_error(id_ + ": step() after the episode ended; call reset()");
+  if (!action_space_.contains(action))
+    throw std::invalid_argument(id_ + ": action " + std::to_string(action) + " is outside " +
+                                action_space_.str());
+  // Sticky actions: one uniform per step, repeat the last executed action below the threshold.
+  int a = action_map_[action];
+  if (rng_.uniform() < sticky_) a = last_action_;
+  last_action_ = a;
+
+  StepResult r;
+  bool terminal = false;
+  r.reward = game_step(a, terminal);
+  ++t_;
+  r.terminated = terminal;
+  r.truncated = max_steps_ > 0 && t_ >= max_steps_;
+  ended_ = r.done();
+  observe(obs);
+  return r;
+}
+
+void MinAtarEnv::observe(std::span<float> obs) const {
+  if (int(obs.size()) != obs_space_.numel())
+    throw std::invalid_argument(id_ + ": observation buffer has " + std::to_string(obs.size()) +
+                                " elements, expected " + std::to_string(obs_space_.numel()));
+  std::fill(obs.begin(), obs.end(), 0.0f);
+  game_observe(obs);
+}
+
+std::string MinAtarEnv::render() const {
+  // One coloured cell per grid square: the highest set channel picks the colour.
+  std::vector<float> obs(obs_space_.numel());
+  observe(obs);
+  static const int kColours[] = {196, 46, 226, 51, 201, 208, 33, 250, 129, 118};
+  std::string out;
+  for (int y = 0; y < kGrid; ++y) {
+    for (int x = 0; x < kGrid; ++x) {
+      int top = -1;
+      for (int c = 0; c < channels_; ++c)
+        if (obs[cell(y, x, c)] > 0.5f) top = c;
+      if (top < 0) {
+        out += "\x1b[48;5;236m  ";
+      } else {
+        out += "\x1b[48;5;" + std::to_string(kColours[top % 10]) + "m  ";
+      }
+    }
+    out += "\x1b[0m\n";
+  }
+  for (int c = 0; c < channels_; ++c)
+    out += "\x1b[48;5;" + std::to_string(kColours[c % 10]) + "m  \x1b[0m " + channel_names_[c] +
+           (c + 1 < channels_ ? "  " : "\n");
+  return out;
+}
+
+}  // namespace orthorl::envs

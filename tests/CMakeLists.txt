@@ -1,0 +1,21 @@
+# One doctest executable per module, built from tests/<module>/*.cpp and registered with CTest.
+find_package(doctest REQUIRED)
+
+add_library(orthorl_test_main STATIC test_main.cpp)
+target_link_libraries(orthorl_test_main PUBLIC doctest::doctest orthorl::options)
+target_include_directories(orthorl_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(orthorl_test_main PUBLIC
+  ORTHORL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+function(orthorl_test_suite module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE orthorl_test_main ${ARGN})
+  add_test(NAME ${module} COMMAND test_${module})
+endfunction()
+
+orthorl_test_suite(tensor orthorl::tensor)
+orthorl_test_suite(envs orthorl::envs)
