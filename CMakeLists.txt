@@ -40,6 +40,7 @@ endif()
 
 add_subdirectory(tensor)
 add_subdirectory(envs)
+add_subdirectory(cli)
 if(ORTHORL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,0 +1,18 @@
+// The orthorl command's subcommands: each file cmd_<name>.cpp adds one subcommand to the app.
+// cli/ only parses and dispatches; the work lives in the modules.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace orthorl::cli {
+
+// Bad input from the user: main prints the message as one sentence and exits with status 2.
+struct UsageError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+void add_env_command(CLI::App& app);     // cmd_env.cpp
+
+}  // namespace orthorl::cli
