@@ -1,0 +1,8 @@
+# Google Benchmark programs, one per module they measure.
+find_package(benchmark REQUIRED)
+
+function(orthorl_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARGN})
+endfunction()
