@@ -23,7 +23,10 @@ find_package(CLI11 REQUIRED)
 # One INTERFACE target carries warnings and the code-generation flags for every module.
 add_library(orthorl_options INTERFACE)
 add_library(orthorl::options ALIAS orthorl_options)
-target_compile_options(orthorl_options INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(orthorl_options INTERFACE -Wall -Wextra -Wpedantic
+  # GCC 12 false positives: inside its own AVX-512 intrinsics as Eigen inlines them, and on
+  # std::string concatenation at -O3 (GCC bugs 105562 and 105329).
+  -Wno-maybe-uninitialized -Wno-restrict)
 target_compile_definitions(orthorl_options INTERFACE EIGEN_DONT_PARALLELIZE
   ORTHORL_NATIVE=$<BOOL:${ORTHORL_NATIVE}>)
 if(ORTHORL_NATIVE)
@@ -39,6 +42,7 @@ if(NOT ORTHORL_GIT_COMMIT)
 endif()
 
 add_subdirectory(tensor)
+add_subdirectory(autograd)
 add_subdirectory(envs)
 add_subdirectory(cli)
 if(ORTHORL_BUILD_TESTS)

@@ -1,3 +1,7 @@
+# (temporary while cmd_env.cpp is being written)
+if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_env.cpp)
+  return()
+endif()
 add_executable(orthorl
   main.cpp
   cmd_env.cpp)

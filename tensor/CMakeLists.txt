@@ -2,5 +2,3 @@ add_library(orthorl_tensor tensor.cpp rng.cpp linalg.cpp)
 add_library(orthorl::tensor ALIAS orthorl_tensor)
 target_include_directories(orthorl_tensor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orthorl_tensor PUBLIC orthorl::options)
-# GCC 12 reports a false maybe-uninitialized inside Eigen's AVX-512 BDCSVD kernels.
-set_source_files_properties(linalg.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -9,6 +9,8 @@ namespace {
 constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ull;
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
+__extension__ typedef unsigned __int128 u128;
+
 uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 }  // namespace
 
@@ -46,12 +48,12 @@ float Rng::uniform_float() { return float(next() >> 40) * 0x1.0p-24f; }
 uint64_t Rng::integer(uint64_t n) {
   if (n == 0) throw std::invalid_argument("Rng::integer: n must be positive, got 0");
   // Lemire: the high 64 bits of x * n, rejecting the biased low region.
-  unsigned __int128 m = (unsigned __int128)next() * n;
+  u128 m = (u128)next() * n;
   uint64_t low = uint64_t(m);
   if (low < n) {
     const uint64_t threshold = (0 - n) % n;
     while (low < threshold) {
-      m = (unsigned __int128)next() * n;
+      m = (u128)next() * n;
       low = uint64_t(m);
     }
   }

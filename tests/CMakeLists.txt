@@ -18,4 +18,5 @@ function(orthorl_test_suite module)
 endfunction()
 
 orthorl_test_suite(tensor orthorl::tensor)
-orthorl_test_suite(envs orthorl::envs)
+orthorl_test_suite(envs orthorl::envs nlohmann_json::nlohmann_json)
+orthorl_test_suite(autograd orthorl::autograd)

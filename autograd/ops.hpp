@@ -1,0 +1,73 @@
+// The differentiable ops. Each op computes its output, pushes one node and, when the output
+// requires grad, a backward routine that accumulates (+=) into its inputs' gradients. Forward
+// and backward of an op are written together in one function (ops_<family>.cpp).
+//
+// Shapes: tensors are seen as (rows, cols) matrices, leading extents folded into rows.
+// Broadcasting (binary elementwise ops): b may have a's shape, be a scalar (numel 1), a row
+// ((C) or (1,C)) added to every row of a, or a column ((R,1)) added to every column of a.
+// Reductions along an axis keep the reduced axis: axis 0 gives (1,C), axis 1 gives (R,1).
+// All ops exist for float (training) and double (gradient checks, theory).
+#pragma once
+
+#include <span>
+
+#include "autograd/tape.hpp"
+
+namespace orthorl::autograd {
+
+// ---- elementwise (ops_elementwise.cpp) ----
+template <typename T> Var add(Tape<T>& t, Var a, Var b);      // y = a + b (b broadcast)
+template <typename T> Var sub(Tape<T>& t, Var a, Var b);      // y = a - b (b broadcast)
+template <typename T> Var mul(Tape<T>& t, Var a, Var b);      // y = a * b (b broadcast)
+template <typename T> Var div(Tape<T>& t, Var a, Var b);      // y = a / b (b broadcast)
+template <typename T> Var minimum(Tape<T>& t, Var a, Var b);  // y = min(a, b), same shape
+template <typename T> Var maximum(Tape<T>& t, Var a, Var b);  // y = max(a, b), same shape
+template <typename T> Var neg(Tape<T>& t, Var x);                   // y = -x
+template <typename T> Var add_scalar(Tape<T>& t, Var x, double c);  // y = x + c
+template <typename T> Var mul_scalar(Tape<T>& t, Var x, double c);  // y = c x
+template <typename T> Var relu(Tape<T>& t, Var x);                  // y = max(x, 0)
+template <typename T> Var tanh(Tape<T>& t, Var x);                  // y = tanh(x)
+template <typename T> Var exp(Tape<T>& t, Var x);                   // y = e^x
+template <typename T> Var log(Tape<T>& t, Var x);                   // y = ln x
+template <typename T> Var square(Tape<T>& t, Var x);                // y = x^2
+template <typename T> Var sqrt(Tape<T>& t, Var x);                  // y = sqrt(x)
+template <typename T> Var abs(Tape<T>& t, Var x);                   // y = |x|
+template <typename T> Var clamp(Tape<T>& t, Var x, double lo, double hi);  // y = min(max(x,lo),hi)
+
+// ---- reductions and normalisers (ops_reduce.cpp) ----
+template <typename T> Var sum(Tape<T>& t, Var x);                   // y = sum_ij x_ij, (1)
+template <typename T> Var mean(Tape<T>& t, Var x);                  // y = sum_ij x_ij / n, (1)
+template <typename T> Var sum(Tape<T>& t, Var x, int axis);         // keepdims sum
+template <typename T> Var mean(Tape<T>& t, Var x, int axis);        // keepdims mean
+template <typename T> Var max(Tape<T>& t, Var x, int axis);  // keepdims max; argmax: t.indices(y)
+template <typename T> Var softmax(Tape<T>& t, Var x);        // y_ij = e^x_ij / sum_j e^x_ij
+template <typename T> Var log_softmax(Tape<T>& t, Var x);    // y_ij = x_ij - log sum_j e^x_ij
+
+// ---- linear algebra (ops_linalg.cpp) ----
+// y = op(a) op(b), op(m) = m or m^T: (N,K) x (K,M) -> (N,M).
+template <typename T>
+Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a = false, bool transpose_b = false);
+
+// ---- shape (ops_shape.cpp) ----
+template <typename T> Var reshape(Tape<T>& t, Var x, const Shape& s);  // same elements
+template <typename T> Var flatten(Tape<T>& t, Var x);                  // (N, ...) -> (N, rest)
+template <typename T> Var concat(Tape<T>& t, Var a, Var b);            // (N,A),(N,B) -> (N,A+B)
+template <typename T> Var slice_rows(Tape<T>& t, Var x, int begin, int end);  // rows [b, e)
+template <typename T> Var gather(Tape<T>& t, Var x, std::span<const int> cols);  // y_i = x_i,c_i
+template <typename T> Var stop_gradient(Tape<T>& t, Var x);  // y = x, dy/dx = 0
+
+// ---- normalisation and convolution (ops_norm.cpp, ops_conv.cpp) ----
+// y = (x - mean_row) / sqrt(var_row + eps) * gamma + beta, per row of (N, F); gamma, beta (F).
+template <typename T> Var layer_norm(Tape<T>& t, Var x, Var gamma, Var beta, double eps = 1e-5);
+// x (N,C,H,W), w (O,C,KH,KW), bias (O) -> (N,O,H',W'); H' = (H + 2 pad - KH) / stride + 1.
+template <typename T>
+Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride = 1, int padding = 0);
+
+// ---- composites of the primitives above (ops_composite.cpp) ----
+template <typename T> Var sigmoid(Tape<T>& t, Var x);           // y = 1 / (1 + e^-x)
+template <typename T> Var mse(Tape<T>& t, Var pred, Var target);  // mean (pred - target)^2
+// mean of 0.5 d^2 for |d| <= delta, delta (|d| - 0.5 delta) beyond; d = pred - target.
+template <typename T> Var huber(Tape<T>& t, Var pred, Var target, double delta = 1.0);
+template <typename T> Var entropy(Tape<T>& t, Var logits);  // per row -sum_j p_j log p_j, (N,1)
+
+}  // namespace orthorl::autograd

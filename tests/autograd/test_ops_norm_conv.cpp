@@ -1,0 +1,79 @@
+#include "autograd/ops.hpp"
+#include "grad_helpers.hpp"
+
+using namespace orthorl;
+using namespace orthorl::autograd;
+using orthorl::testing::check_gradient;
+using orthorl::testing::random_tensor;
+using V = std::vector<Var>;
+using T64 = Tape<double>;
+
+TEST_CASE("layer_norm gradient matches finite differences for x, gamma and beta") {
+  const auto x = random_tensor(Shape{4, 6}, 41, -2, 2);
+  const auto g = random_tensor(Shape{6}, 42, 0.5, 1.5), b = random_tensor(Shape{6}, 43);
+  check_gradient([](T64& t, const V& v) { return layer_norm(t, v[0], v[1], v[2]); }, {x, g, b});
+}
+
+TEST_CASE("fused layer_norm equals the composed version") {
+  const auto x = random_tensor(Shape{5, 7}, 44, -2, 2);
+  const auto g = random_tensor(Shape{7}, 45, 0.5, 1.5), b = random_tensor(Shape{7}, 46);
+  Tape<double> t;
+  Var vx = t.leaf(x), vg = t.leaf(g), vb = t.leaf(b);
+  Var fused = layer_norm(t, vx, vg, vb, 1e-5);
+  // (x - mean) / sqrt(mean((x - mean)^2) + eps) * gamma + beta, from primitives.
+  Var centred = sub(t, vx, mean(t, vx, 1));
+  Var var = mean(t, square(t, centred), 1);
+  Var composed = add(t, mul(t, div(t, centred, sqrt(t, add_scalar(t, var, 1e-5))), vg), vb);
+  CHECK((t.value(fused).array() - t.value(composed).array()).abs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("conv2d gradient matches finite differences with stride and padding") {
+  struct Case { int n, c, h, w, o, k, stride, pad; };
+  for (const Case& c : {Case{2, 2, 5, 5, 3, 3, 1, 0}, Case{1, 3, 6, 5, 2, 3, 2, 1},
+                        Case{2, 1, 4, 4, 2, 2, 1, 1}}) {
+    CAPTURE(c.stride);
+    CAPTURE(c.pad);
+    const auto x = random_tensor(Shape{c.n, c.c, c.h, c.w}, 51);
+    const auto w = random_tensor(Shape{c.o, c.c, c.k, c.k}, 52);
+    const auto b = random_tensor(Shape{c.o}, 53);
+    const int s = c.stride, p = c.pad;
+    check_gradient([s, p](T64& t, const V& v) { return conv2d(t, v[0], v[1], v[2], s, p); },
+                   {x, w, b});
+  }
+}
+
+TEST_CASE("conv2d forward equals a direct loop") {
+  const auto x = random_tensor(Shape{2, 2, 5, 4}, 54);
+  const auto w = random_tensor(Shape{3, 2, 3, 3}, 55);
+  const auto b = random_tensor(Shape{3}, 56);
+  Tape<double> t;
+  const int stride = 2, pad = 1;
+  Var y = conv2d(t, t.leaf(x), t.leaf(w), t.leaf(b), stride, pad);
+  const Tensor64& out = t.value(y);
+  REQUIRE(out.shape() == Shape{2, 3, 3, 2});
+  double worst = 0;
+  for (int n = 0; n < 2; ++n)
+    for (int o = 0; o < 3; ++o)
+      for (int oy = 0; oy < 3; ++oy)
+        for (int ox = 0; ox < 2; ++ox) {
+          double acc = b[o];
+          for (int c = 0; c < 2; ++c)
+            for (int ky = 0; ky < 3; ++ky)
+              for (int kx = 0; kx < 3; ++kx) {
+                const int iy = oy * stride - pad + ky, ix = ox * stride - pad + kx;
+                if (iy < 0 || iy >= 5 || ix < 0 || ix >= 4) continue;
+                acc += w[((o * 2 + c) * 3 + ky) * 3 + kx] * x[((n * 2 + c) * 5 + iy) * 4 + ix];
+              }
+          worst = std::max(worst, std::abs(acc - out[((n * 3 + o) * 3 + oy) * 2 + ox]));
+        }
+  CHECK(worst < 1e-12);
+}
+
+TEST_CASE("conv2d rejects mismatched channels and oversized kernels") {
+  Tape<float> t;
+  Tensor x(Shape{1, 2, 3, 3}), w(Shape{4, 3, 3, 3}), w2(Shape{4, 2, 5, 5}), b(Shape{4});
+  CHECK_THROWS_WITH_AS(conv2d(t, t.leaf(x), t.leaf(w), t.leaf(b)), doctest::Contains("equal C"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(conv2d(t, t.leaf(x), t.leaf(w2), t.leaf(b)),
+                       doctest::Contains("does not fit"), std::invalid_argument);
+}

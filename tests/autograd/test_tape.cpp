@@ -1,0 +1,96 @@
+#include "autograd/ops.hpp"
+#include "grad_helpers.hpp"
+
+using namespace orthorl;
+using namespace orthorl::autograd;
+using orthorl::testing::random_tensor;
+
+TEST_CASE("a Var used by several ops accumulates every path's gradient") {
+  // y = sum(x * x + 3 x + tanh(x)): dy/dx = 2x + 3 + 1 - tanh^2(x).
+  Tape<double> t;
+  Tensor64 x = random_tensor(Shape{2, 3}, 71), dx(Shape{2, 3});
+  Var v = t.leaf(x, &dx);
+  Var y = sum(t, add(t, add(t, mul(t, v, v), mul_scalar(t, v, 3.0)), tanh(t, v)));
+  t.backward(y);
+  for (int i = 0; i < 6; ++i) {
+    const double th = std::tanh(x[i]);
+    CHECK(dx[i] == doctest::Approx(2 * x[i] + 3 + 1 - th * th).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("running backward twice on the same tape gives identical bits") {
+  Tape<float> t;
+  Tensor x(Shape{4, 5}), w(Shape{5, 3}), dw(Shape{5, 3});
+  Rng r(72);
+  for (int64_t i = 0; i < x.numel(); ++i) x[i] = float(r.normal());
+  for (int64_t i = 0; i < w.numel(); ++i) w[i] = float(r.normal());
+  Var loss = mean(t, square(t, tanh(t, matmul(t, t.leaf(x), t.leaf(w, &dw)))));
+  t.backward(loss);
+  const Tensor first = dw;
+  dw.zero();
+  t.backward(loss);
+  CHECK(dw.identical(first));
+}
+
+TEST_CASE("clear keeps node buffers so a repeated forward reuses the same storage") {
+  Tape<float> t;
+  Tensor x(Shape{8, 8}, 0.5f);
+  Var y = tanh(t, t.leaf(x));
+  const float* p = t.value(y).data();
+  t.clear();
+  Var y2 = tanh(t, t.leaf(x));
+  CHECK(t.value(y2).data() == p);
+  CHECK(t.size() == 2);
+}
+
+TEST_CASE("a node that requires grad without a backward routine fails loudly, naming the op") {
+  Tape<float> t;
+  Tensor x(Shape{2}, 1.0f), dx(Shape{2});
+  Var v = t.leaf(x, &dx);
+  Node<float>& n = t.push("mystery", {v});
+  n.value.resize(Shape{1});
+  n.value[0] = 1.0f;
+  CHECK_THROWS_WITH_AS(t.backward(Var{t.size() - 1}), doctest::Contains("'mystery'"),
+                       std::logic_error);
+}
+
+TEST_CASE("backward refuses non-scalar losses without a seed and losses without parameters") {
+  Tape<float> t;
+  Tensor x(Shape{2}, 1.0f), dx(Shape{2});
+  Var v = tanh(t, t.leaf(x, &dx));
+  CHECK_THROWS_WITH_AS(t.backward(v), doctest::Contains("scalar"), std::invalid_argument);
+  Var c = sum(t, t.leaf(x));
+  CHECK_THROWS_WITH_AS(t.backward(c), doctest::Contains("requires grad"), std::invalid_argument);
+  CHECK_THROWS_AS(t.value(Var{99}), std::invalid_argument);
+}
+
+TEST_CASE("the tape prints each node with its op, inputs and shape, and as Graphviz dot") {
+  Tape<float> t;
+  Tensor x(Shape{2, 3}), w(Shape{3, 4}), dw(Shape{3, 4});
+  Var vx = t.leaf(x, nullptr, "x");
+  Var vw = t.leaf(w, &dw, "W");
+  relu(t, matmul(t, vx, vw));
+  const std::string s = t.str();
+  CHECK(s.find("matmul") != std::string::npos);
+  CHECK(s.find("0,1") != std::string::npos);
+  CHECK(s.find("(2,4)") != std::string::npos);
+  CHECK(s.find("W") != std::string::npos);
+  const std::string d = t.dot();
+  CHECK(d.find("n0 -> n2") != std::string::npos);
+  CHECK(d.find("n2 -> n3") != std::string::npos);
+}
+
+TEST_CASE("gradcheck catches a wrong gradient") {
+  // An op with a deliberately wrong backward (dx += 2 dy for y = x) must fail the check.
+  auto wrong = [](Tape<double>& t, const std::vector<Var>& v) {
+    Node<double>& n = t.push("wrong_identity", {v[0]});
+    n.value = t.value(v[0]);
+    n.backward = [](Tape<double>& t, Node<double>& n) {
+      t.grad({n.in[0]}).array() += 2.0 * n.grad.array();
+    };
+    return Var{t.size() - 1};
+  };
+  const auto r = gradcheck(wrong, {random_tensor(Shape{3}, 73)});
+  CHECK(!r.ok);
+  CHECK(r.max_error > 0.3);
+}
