@@ -1,5 +1,11 @@
 add_library(orthorl_envs
   env.cpp
+  checker.cpp
+  classic/cartpole.cpp
+  classic/acrobot.cpp
   minatar/minatar_env.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor)
+# Classic control must match Gymnasium bit for bit: no FMA contraction.
+set_source_files_properties(classic/cartpole.cpp classic/acrobot.cpp PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)

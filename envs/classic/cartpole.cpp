@@ -1,0 +1,126 @@
+// CartPole-v1 after Gymnasium 1.4 gymnasium/envs/classic_control/cartpole.py (REFERENCES.md 3.1).
+// Compiled with -ffp-contract=off: every expression below keeps Gymnasium's operation order.
+#include "envs/classic/cartpole.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace orthorl::envs {
+
+namespace {
+constexpr double kPi = 3.141592653589793;
+constexpr double kGravity = 9.8;
+constexpr double kMassCart = 1.0;
+constexpr double kMassPole = 0.1;
+constexpr double kTotalMass = kMassPole + kMassCart;
+constexpr double kLength = 0.5;  // half the pole's length
+constexpr double kPoleMassLength = kMassPole * kLength;
+constexpr double kForceMag = 10.0;
+constexpr double kTau = 0.02;  // seconds between state updates
+constexpr double kThetaThreshold = 12 * 2 * kPi / 360;
+constexpr double kXThreshold = 2.4;
+constexpr double kResetBound = 0.05;
+constexpr const char* kStateNames[4] = {"x", "x_dot", "theta", "theta_dot"};
+
+// Observation buffers are checked before anything changes.
+void check_obs_size(std::span<float> obs) {
+  if (obs.size() != 4)
+    throw std::invalid_argument("CartPole-v1: observation buffer has " +
+                                std::to_string(obs.size()) + " elements, expected 4");
+}
+}  // namespace
+
+CartPole::CartPole() {
+  // Box bounds are Gymnasium's float32 array: twice the termination thresholds, inf elsewhere.
+  const double inf = std::numeric_limits<double>::infinity();
+  const double hx = float(kXThreshold * 2), ht = float(kThetaThreshold * 2);
+  obs_space_ = Space::box({4}, {-hx, -inf, -ht, -inf}, {hx, inf, ht, inf}, "float32");
+  action_space_ = Space::discrete(2);
+}
+
+void CartPole::reset(std::optional<uint64_t> seed, std::span<float> obs) {
+  check_obs_size(obs);
+  if (seed) rng_ = Rng(*seed);
+  for (double& v : s_) v = rng_.uniform(-kResetBound, kResetBound);
+  t_ = 0;
+  started_ = true;
+  ended_ = false;
+  observe(obs);
+}
+
+StepResult CartPole::step(int action, std::span<float> obs) {
+  if (!started_) throw std::logic_error("CartPole-v1: step() before reset()");
+  if (ended_) throw std::logic_error("CartPole-v1: step() after the episode ended; call reset()");
+  check_obs_size(obs);
+  if (!action_space_.contains(action))
+    throw std::invalid_argument("CartPole-v1: action " + std::to_string(action) +
+                                " is outside Discrete(2); accepted: 0 (left), 1 (right)");
+  auto [x, x_dot, theta, theta_dot] = s_;
+
+  // Accelerations, in Gymnasium's order of operations.
+  const double force = action == 1 ? kForceMag : -kForceMag;
+  const double costheta = std::cos(theta);
+  const double sintheta = std::sin(theta);
+  const double temp = (force + kPoleMassLength * (theta_dot * theta_dot) * sintheta) / kTotalMass;
+  const double thetaacc = (kGravity * sintheta - costheta * temp) /
+                          (kLength * (4.0 / 3.0 - kMassPole * (costheta * costheta) / kTotalMass));
+  const double xacc = temp - kPoleMassLength * thetaacc * costheta / kTotalMass;
+
+  // Explicit Euler: positions advance with the old velocities.
+  x = x + kTau * x_dot;
+  x_dot = x_dot + kTau * xacc;
+  theta = theta + kTau * theta_dot;
+  theta_dot = theta_dot + kTau * thetaacc;
+  const std::array<double, 4> ns = {x, x_dot, theta, theta_dot};
+
+  // A state set far outside the dynamics' range can overflow: refuse rather than go NaN.
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(ns[i]))
+      throw std::invalid_argument(
+          "CartPole-v1: the state diverged: " + std::string(kStateNames[i]) + " = " +
+          std::to_string(ns[i]) + " after one Euler step; set a state of moderate magnitude");
+  s_ = ns;
+
+  // Strict thresholds on the float64 state; +1 on every step, the terminating one included.
+  StepResult r;
+  r.terminated =
+      x < -kXThreshold || x > kXThreshold || theta < -kThetaThreshold || theta > kThetaThreshold;
+  r.reward = 1.0;
+  ++t_;
+  r.truncated = t_ >= kMaxEpisodeSteps;
+  ended_ = r.done();
+  observe(obs);
+  return r;
+}
+
+void CartPole::observe(std::span<float> obs) const {
+  for (int i = 0; i < 4; ++i) obs[i] = float(s_[i]);
+}
+
+std::vector<double> CartPole::state() const { return {s_.begin(), s_.end()}; }
+
+void CartPole::set_state(std::span<const double> s) {
+  // Validate everything before touching the state.
+  if (!started_) throw std::logic_error("CartPole-v1: set_state() before reset()");
+  if (s.size() != 4)
+    throw std::invalid_argument("CartPole-v1: state has " + std::to_string(s.size()) +
+                                " values, expected 4 (x, x_dot, theta, theta_dot)");
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(s[i]))
+      throw std::invalid_argument("CartPole-v1: state value " + std::string(kStateNames[i]) +
+                                  " is " + std::to_string(s[i]) + "; a state must be finite");
+  for (int i = 0; i < 4; ++i) s_[i] = s[i];
+}
+
+std::string CartPole::render() const {
+  // One line: step count, then the four state variables.
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "CartPole-v1 t=%d x=%+.4f x_dot=%+.4f theta=%+.4f theta_dot=%+.4f%s", t_, s_[0],
+                s_[1], s_[2], s_[3], ended_ ? " (ended)" : "");
+  return buf;
+}
+
+}  // namespace orthorl::envs
