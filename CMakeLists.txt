@@ -43,6 +43,7 @@ endif()
 
 add_subdirectory(tensor)
 add_subdirectory(autograd)
+add_subdirectory(nn)
 add_subdirectory(envs)
 add_subdirectory(cli)
 if(ORTHORL_BUILD_TESTS)

@@ -1,0 +1,30 @@
+// Conv2d: y = conv(x, W) + b.  Shapes: x (N, C, H, W), W (O, C, K, K), b (O), y (N, O, H', W').
+#pragma once
+
+#include "nn/init.hpp"
+#include "nn/param.hpp"
+
+namespace orthorl::nn {
+
+template <typename T>
+struct Conv2dT {
+  ParamT<T> weight;  // (O, C, K, K)
+  ParamT<T> bias;    // (O)
+  int stride = 1, padding = 0;
+
+  Conv2dT() = default;
+  Conv2dT(int in_channels, int out_channels, int kernel, int stride, int padding, Init init,
+          Rng& rng, double gain = 1.0);
+
+  Var forward(Tape<T>& t, Var x);
+
+  template <typename F>
+  void for_each_param(const std::string& prefix, F&& f) {
+    f(join_name(prefix, "weight"), weight);
+    f(join_name(prefix, "bias"), bias);
+  }
+};
+
+using Conv2d = Conv2dT<float>;
+
+}  // namespace orthorl::nn

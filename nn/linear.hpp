@@ -1,0 +1,30 @@
+// Linear: y = x W + b.  Shapes: x (N, in), W (in, out), b (out), y (N, out).
+#pragma once
+
+#include "nn/init.hpp"
+#include "nn/param.hpp"
+
+namespace orthorl::nn {
+
+template <typename T>
+struct LinearT {
+  ParamT<T> weight;  // (in, out)
+  ParamT<T> bias;    // (out)
+
+  LinearT() = default;
+  LinearT(int in, int out, Init init, Rng& rng, double gain = 1.0);
+
+  Var forward(Tape<T>& t, Var x);
+  int in_features() const { return weight.value.dim(0); }
+  int out_features() const { return weight.value.dim(1); }
+
+  template <typename F>
+  void for_each_param(const std::string& prefix, F&& f) {
+    f(join_name(prefix, "weight"), weight);
+    f(join_name(prefix, "bias"), bias);
+  }
+};
+
+using Linear = LinearT<float>;
+
+}  // namespace orthorl::nn

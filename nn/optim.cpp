@@ -1,0 +1,90 @@
+#include "nn/optim.hpp"
+
+#include <cmath>
+
+namespace orthorl::nn {
+
+template <typename T>
+double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm) {
+  ORTHORL_CHECK(max_norm > 0, "clip_grad_norm: max_norm must be > 0, got " +
+                                  std::to_string(max_norm));
+  double sq = 0;
+  for (ParamT<T>* p : params)
+    if (p->trainable)
+      for (int64_t i = 0; i < p->grad.numel(); ++i) sq += double(p->grad[i]) * p->grad[i];
+  const double norm = std::sqrt(sq);
+  const double scale = max_norm / (norm + 1e-6);
+  if (scale < 1.0)
+    for (ParamT<T>* p : params)
+      if (p->trainable) p->grad.array() *= T(scale);
+  return norm;
+}
+
+template <typename T>
+void SgdT<T>::step() {
+  for (ParamT<T>* p : params)
+    if (p->trainable) p->value.array() -= T(lr) * p->grad.array();
+}
+
+template <typename T>
+AdamT<T>::AdamT(std::vector<ParamT<T>*> p, AdamConfig c) : cfg(c) {
+  for (ParamT<T>* q : p)
+    if (q->trainable) {
+      params.push_back(q);
+      m.emplace_back(q->value.shape());
+      v.emplace_back(q->value.shape());
+    }
+}
+
+template <typename T>
+void AdamT<T>::step() {
+  ++t;
+  const double bc1 = 1.0 - std::pow(cfg.beta1, double(t));
+  const double bc2 = 1.0 - std::pow(cfg.beta2, double(t));
+  const T b1 = T(cfg.beta1), b2 = T(cfg.beta2), eps = T(cfg.eps);
+  // RAdam's rectification term for this step (rho_t > 5: adaptive; else plain momentum).
+  double rect = 0;
+  bool adaptive = true;
+  if (cfg.radam) {
+    const double rho_inf = 2.0 / (1.0 - cfg.beta2) - 1.0;
+    const double rho_t = rho_inf - 2.0 * double(t) * std::pow(cfg.beta2, double(t)) / bc2;
+    adaptive = rho_t > 5.0;
+    if (adaptive)
+      rect = std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf / ((rho_inf - 4) * (rho_inf - 2) * rho_t));
+  }
+  for (size_t i = 0; i < params.size(); ++i) {
+    auto g = params[i]->grad.array();
+    auto w = params[i]->value.array();
+    auto mi = m[i].array();
+    auto vi = v[i].array();
+    // Moments.
+    mi = b1 * mi + (T(1) - b1) * g;
+    vi = b2 * vi + (T(1) - b2) * g.square();
+    if (!cfg.radam) {
+      // theta -= (lr / bc1) m / (sqrt(v) / sqrt(bc2) + eps)
+      const T step_size = T(cfg.lr / bc1);
+      const T sqrt_bc2 = T(std::sqrt(bc2));
+      w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
+    } else if (adaptive) {
+      const T scale = T(cfg.lr / bc1 * rect * std::sqrt(bc2));
+      w -= scale * mi / (vi.sqrt() + eps);
+    } else {
+      w -= T(cfg.lr / bc1) * mi;
+    }
+  }
+}
+
+double LinearSchedule::operator()(int64_t step) const {
+  if (duration <= 0 || step >= duration) return end;
+  const double frac = std::min(1.0, double(step) / double(duration));
+  return start + (end - start) * frac;
+}
+
+template double clip_grad_norm<float>(const std::vector<ParamT<float>*>&, double);
+template double clip_grad_norm<double>(const std::vector<ParamT<double>*>&, double);
+template struct SgdT<float>;
+template struct SgdT<double>;
+template struct AdamT<float>;
+template struct AdamT<double>;
+
+}  // namespace orthorl::nn

@@ -1,0 +1,77 @@
+// Optimizers over a list of parameters, their global-norm gradient clip and a linear schedule.
+// Parameters that are not trainable are skipped and cost no state.
+#pragma once
+
+#include <vector>
+
+#include "nn/param.hpp"
+
+namespace orthorl::nn {
+
+// Collects pointers to every parameter of a module (trainable or not), in visiting order.
+template <typename T, typename Module>
+std::vector<ParamT<T>*> parameters(Module& m) {
+  std::vector<ParamT<T>*> out;
+  m.for_each_param("", [&](const std::string&, ParamT<T>& p) { out.push_back(&p); });
+  return out;
+}
+
+template <typename T>
+void zero_grad(const std::vector<ParamT<T>*>& params) {
+  for (ParamT<T>* p : params)
+    if (p->trainable) p->zero_grad();
+}
+
+// Scales all trainable gradients by min(1, max_norm / (||g||_2 + 1e-6)) (PyTorch's
+// clip_grad_norm_); returns ||g||_2 before clipping. The norm is summed in a fixed order.
+template <typename T>
+double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm);
+
+// SGD: theta <- theta - lr g
+template <typename T>
+struct SgdT {
+  std::vector<ParamT<T>*> params;
+  double lr;
+  SgdT(std::vector<ParamT<T>*> p, double lr_) : params(std::move(p)), lr(lr_) {}
+  void step();
+};
+
+// Adam with PyTorch's semantics (eps added after the square root, bias correction):
+//   m <- b1 m + (1 - b1) g,  v <- b2 v + (1 - b2) g^2,
+//   theta <- theta - (lr / (1 - b1^t)) m / (sqrt(v) / sqrt(1 - b2^t) + eps).
+// With radam: the rectified variant (Liu et al. 2020, PyTorch's RAdam):
+//   rho_inf = 2 / (1 - b2) - 1,  rho_t = rho_inf - 2 t b2^t / (1 - b2^t);
+//   if rho_t > 5: theta <- theta - lr m_hat r_t sqrt(1 - b2^t) / (sqrt(v) + eps),
+//     r_t = sqrt((rho_t - 4)(rho_t - 2) rho_inf / ((rho_inf - 4)(rho_inf - 2) rho_t));
+//   else:         theta <- theta - lr m_hat,  with m_hat = m / (1 - b1^t).
+struct AdamConfig {
+  double lr = 1e-3;
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double eps = 1e-8;
+  bool radam = false;
+};
+
+template <typename T>
+struct AdamT {
+  std::vector<ParamT<T>*> params;
+  AdamConfig cfg;
+  int64_t t = 0;                   // steps taken
+  std::vector<TensorT<T>> m, v;    // one pair per trainable parameter, in params order
+
+  AdamT(std::vector<ParamT<T>*> p, AdamConfig c);
+  void step();
+  void set_lr(double lr) { cfg.lr = lr; }
+};
+
+using Sgd = SgdT<float>;
+using Adam = AdamT<float>;
+
+// value(step) = start + (end - start) min(1, step / duration): epsilon and learning-rate decay.
+struct LinearSchedule {
+  double start, end;
+  int64_t duration;
+  double operator()(int64_t step) const;
+};
+
+}  // namespace orthorl::nn
