@@ -55,4 +55,12 @@ void Env::set_state(std::span<const double>) {
   throw std::invalid_argument(id() + ": this environment does not accept a state");
 }
 
+std::string Env::snapshot() const {
+  throw std::invalid_argument(id() + ": this environment does not support checkpoints");
+}
+
+void Env::restore(std::string_view) {
+  throw std::invalid_argument(id() + ": this environment does not support checkpoints");
+}
+
 }  // namespace orthorl::envs

@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace orthorl::envs {
@@ -63,6 +64,11 @@ class Env {
   // The internal state, for tests and `orthorl env trace` (classic control: the float64 state).
   virtual std::vector<double> state() const;
   virtual void set_state(std::span<const double> s);
+
+  // Everything that determines the env's future (state, step count, random stream), as bytes,
+  // for checkpoints: restore(snapshot()) continues the same trajectory bit for bit.
+  virtual std::string snapshot() const;
+  virtual void restore(std::string_view bytes);
 };
 
 using EnvPtr = std::unique_ptr<Env>;

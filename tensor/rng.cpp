@@ -96,7 +96,7 @@ int Rng::categorical(std::span<const double> weights) {
 void Rng::set_state(const State& st) {
   for (int i = 0; i < 4; ++i) s_[i] = st.s[i];
   spare_ = st.spare;
-  has_spare_ = st.has_spare;
+  has_spare_ = st.has_spare != 0;
 }
 
 }  // namespace orthorl

@@ -39,11 +39,11 @@ class Rng {
   int categorical(std::span<const double> weights);
   bool bernoulli(double p) { return uniform() < p; }
 
-  // The whole state, for checkpoints.
+  // The whole state, for checkpoints (all 8-byte fields: no padding reaches a file).
   struct State {
     uint64_t s[4];
     double spare;
-    bool has_spare;
+    uint64_t has_spare;
   };
   State state() const { return {{s_[0], s_[1], s_[2], s_[3]}, spare_, has_spare_}; }
   void set_state(const State& st);

@@ -1,0 +1,75 @@
+// orthorl sweep: the (env x k x seed) grid on a local process pool, or as a Slurm array.
+#include <unistd.h>
+
+#include <climits>
+#include <cstdio>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "rl/dqn_config.hpp"
+#include "rl/sweep.hpp"
+
+namespace orthorl::cli {
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string self_exe() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("sweep: cannot locate the orthorl binary");
+  return std::string(buf, n);
+}
+
+struct SweepArgs {
+  std::string presets = "cartpole-dqn", ks = "none,1,2,3,4,8";
+  rl::SweepSpec spec;
+  int jobs = 2;
+  std::string slurm;
+  bool emit_slurm = false;
+};
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto a = std::make_shared<SweepArgs>();
+  CLI::App* sub = app.add_subcommand("sweep", "Run a bottleneck sweep (env x k x seed)");
+  sub->add_option("--preset", a->presets, "Preset, or a comma list (one per env)")
+      ->capture_default_str();
+  sub->add_option("--k", a->ks, "Comma list of k; 'none' is the baseline")->capture_default_str();
+  sub->add_option("--seeds", a->spec.seeds, "Seeds 0..N-1")->capture_default_str();
+  sub->add_option("--projection", a->spec.projection, "Mode of the bottlenecked variants")
+      ->capture_default_str();
+  sub->add_option("--init", a->spec.projection_init, "qr, svd or polar")->capture_default_str();
+  sub->add_option("--steps", a->spec.steps, "Total env steps per run (default: the preset's)");
+  sub->add_option("--set", a->spec.overrides, "Override a preset key in every run");
+  sub->add_option("--jobs", a->jobs, "Runs at once on this machine")->capture_default_str();
+  sub->add_option("--out", a->spec.out, "Sweep directory")->required();
+  sub->add_flag("--emit-slurm", a->emit_slurm,
+                "Write sweep.sbatch (a Slurm job array) and tasks.txt instead of running");
+  sub->callback([a] {
+    a->spec.presets = split(a->presets);
+    a->spec.ks = split(a->ks);
+    const std::string exe = self_exe();
+    if (a->emit_slurm) {
+      const std::string script = rl::emit_slurm(a->spec, exe);
+      std::printf("wrote %s (submit with: sbatch %s)\n", script.c_str(), script.c_str());
+      return;
+    }
+    const rl::SweepReport r = rl::run_sweep(a->spec, a->jobs, exe);
+    std::printf("sweep %s: %d runs, %d already finished, %d finished now, %zu failed%s\n",
+                a->spec.out.c_str(), r.total, r.skipped, r.finished, r.failed.size(),
+                r.interrupted ? " (interrupted: rerun the same command to finish)" : "");
+    for (const auto& f : r.failed) std::printf("  failed: %s (see %s/log.txt)\n", f.c_str(), f.c_str());
+    if (!r.failed.empty() || r.interrupted) throw CLI::RuntimeError(1);
+  });
+}
+
+}  // namespace orthorl::cli
