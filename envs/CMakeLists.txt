@@ -1,6 +1,10 @@
 add_library(orthorl_envs
   env.cpp
+  vector_env.cpp
+  registry.cpp
   checker.cpp
+  random_policy.cpp
+  trace.cpp
   classic/cartpole.cpp
   classic/acrobot.cpp
   minatar/minatar_env.cpp)

@@ -1,6 +1,7 @@
 #include "envs/checker.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -34,12 +35,14 @@ struct Trajectory {
   }
 };
 
+// A number as it appears in details: 9 significant digits.
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
 }
 
+// Random actions are drawn from [0, n).
 int action_count(const Env& env) { return env.action_space().n; }
 
 // Step action 0 a few times, resetting ended episodes, so cross-episode state settles.

@@ -2,6 +2,8 @@
 // Compiled with -ffp-contract=off: every expression below keeps Gymnasium's operation order.
 #include "envs/classic/acrobot.hpp"
 
+#include "envs/classic/classic_snapshot.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -168,6 +170,19 @@ std::string Acrobot::render() const {
                 "height=%+.4f (goal > 1)%s",
                 t_, s_[0], s_[1], s_[2], s_[3], height, ended_ ? " (ended)" : "");
   return buf;
+}
+
+std::string Acrobot::snapshot() const {
+  return ClassicSnapshot{rng_.state(), s_, t_, started_, ended_}.pack();
+}
+
+void Acrobot::restore(std::string_view bytes) {
+  const ClassicSnapshot c = ClassicSnapshot::unpack(bytes, id());
+  rng_.set_state(c.rng);
+  s_ = c.s;
+  t_ = c.t;
+  started_ = c.started;
+  ended_ = c.ended;
 }
 
 }  // namespace orthorl::envs

@@ -2,6 +2,8 @@
 // Compiled with -ffp-contract=off: every expression below keeps Gymnasium's operation order.
 #include "envs/classic/cartpole.hpp"
 
+#include "envs/classic/classic_snapshot.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -121,6 +123,19 @@ std::string CartPole::render() const {
                 "CartPole-v1 t=%d x=%+.4f x_dot=%+.4f theta=%+.4f theta_dot=%+.4f%s", t_, s_[0],
                 s_[1], s_[2], s_[3], ended_ ? " (ended)" : "");
   return buf;
+}
+
+std::string CartPole::snapshot() const {
+  return ClassicSnapshot{rng_.state(), s_, t_, started_, ended_}.pack();
+}
+
+void CartPole::restore(std::string_view bytes) {
+  const ClassicSnapshot c = ClassicSnapshot::unpack(bytes, id());
+  rng_.set_state(c.rng);
+  s_ = c.s;
+  t_ = c.t;
+  started_ = c.started;
+  ended_ = c.ended;
 }
 
 }  // namespace orthorl::envs

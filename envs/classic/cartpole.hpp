@@ -36,6 +36,8 @@ class CartPole : public Env {
   // the step count (so truncation still comes on step 500) and does not revive an ended episode.
   std::vector<double> state() const override;
   void set_state(std::span<const double> s) override;
+  std::string snapshot() const override;
+  void restore(std::string_view bytes) override;
 
  private:
   void observe(std::span<float> obs) const;

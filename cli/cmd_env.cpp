@@ -1,0 +1,275 @@
+// `orthorl env`: list, trace, stats, play and check the registered environments.
+// The work lives in envs/ (registry, trace, random_policy, checker); this file parses and prints.
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "envs/checker.hpp"
+#include "envs/minatar/minatar_env.hpp"
+#include "envs/random_policy.hpp"
+#include "envs/registry.hpp"
+#include "envs/trace.hpp"
+
+namespace orthorl::cli {
+
+namespace {
+constexpr const char* kOptionHelp =
+    "env option key=value, repeatable: sticky_action_prob=P, actions=minimal|full, "
+    "difficulty_ramping=on|off, max_episode_steps=N (MinAtar only)";
+
+// What every env subcommand takes: the id and its options.
+struct EnvArgs {
+  std::string id;
+  std::vector<std::string> options;
+  envs::EnvPtr make() const { return envs::make(id, envs::EnvOptions::parse(options)); }
+};
+
+void add_env_args(CLI::App* sub, EnvArgs& a) {
+  sub->add_option("--env", a.id, "environment id (see `orthorl env list`)")->required();
+  sub->add_option("--option,-o", a.options, kOptionHelp);
+}
+
+// env list: one line per id with its spaces.
+void run_list() {
+  for (const std::string& id : envs::registered_ids()) {
+    const envs::EnvPtr env = envs::make(id);
+    std::printf("%-24s observation %-22s action %s\n", id.c_str(),
+                env->observation_space().str().c_str(), env->action_space().str().c_str());
+  }
+}
+
+// env trace: one JSON object per step.
+struct TraceArgs {
+  EnvArgs env;
+  std::vector<double> state;
+  std::vector<int> actions;
+  uint64_t seed = 0;
+};
+
+void run_trace(const TraceArgs& a) {
+  const envs::EnvPtr env = a.env.make();
+  for (const envs::TraceStep& s : envs::trace(*env, a.state, a.actions, a.seed))
+    std::printf("%s\n", envs::to_json(s).c_str());
+}
+
+// env stats: random-policy episode statistics as one JSON object.
+struct StatsArgs {
+  EnvArgs env;
+  std::string policy = "random";
+  std::string actions;
+  int episodes = 100;
+  uint64_t seed = 0;
+};
+
+void run_stats(StatsArgs a) {
+  if (a.policy != "random")
+    throw UsageError("env stats: unknown policy '" + a.policy + "'; accepted: random");
+  if (!a.actions.empty()) a.env.options.push_back("actions=" + a.actions);
+  const envs::EnvPtr env = a.env.make();
+  const envs::EpisodeStats s = envs::random_policy_stats(*env, a.episodes, a.seed);
+  const nlohmann::ordered_json j = {
+      {"env", a.env.id},
+      {"policy", a.policy},
+      {"options", a.env.options},
+      {"seed", a.seed},
+      {"episodes", s.episodes},
+      {"mean_return", s.mean_return},
+      {"std_return", s.std_return},
+      {"sem_return", s.sem_return},
+      {"mean_length", s.mean_length},
+      {"std_length", s.std_length},
+      {"sem_length", s.sem_length},
+      {"truncated_episodes", s.truncated_episodes},
+  };
+  std::printf("%s\n", j.dump().c_str());
+}
+
+// env check: the checker's results, exit status 1 if any fails.
+struct CheckArgs {
+  EnvArgs env;
+  uint64_t seed = 123;
+};
+
+void run_check(const CheckArgs& c) {
+  const EnvArgs& a = c.env;
+  const envs::EnvPtr env = a.make();
+  envs::CheckOptions opt;
+  opt.seed = c.seed;
+  const std::vector<envs::CheckResult> results = envs::check_env(*env, opt);
+  int failed = 0;
+  for (const envs::CheckResult& r : results) {
+    std::printf("%-5s %s: %s\n", r.ok ? "ok" : "FAIL", r.name.c_str(), r.detail.c_str());
+    failed += !r.ok;
+  }
+  if (failed > 0)
+    throw std::runtime_error(a.id + ": " + std::to_string(failed) + " of " +
+                             std::to_string(results.size()) + " checks failed");
+  std::printf("%s: all %zu checks passed\n", a.id.c_str(), results.size());
+}
+
+// The terminal in raw mode (no echo, no line buffering) for as long as this lives.
+class RawTerminal {
+ public:
+  RawTerminal() {
+    if (!isatty(STDIN_FILENO) || tcgetattr(STDIN_FILENO, &saved_) != 0)
+      throw std::runtime_error("env play needs an interactive terminal on stdin");
+    termios raw = saved_;
+    raw.c_lflag &= ~tcflag_t(ICANON | ECHO | ISIG);
+    raw.c_cc[VMIN] = 1;
+    raw.c_cc[VTIME] = 0;
+    tcsetattr(STDIN_FILENO, TCSAFLUSH, &raw);
+    std::printf("\x1b[?25l");  // hide the cursor
+  }
+  ~RawTerminal() {
+    tcsetattr(STDIN_FILENO, TCSAFLUSH, &saved_);
+    std::printf("\x1b[0m\x1b[?25h\n");  // reset colours, show the cursor
+    std::fflush(stdout);
+  }
+  RawTerminal(const RawTerminal&) = delete;
+  RawTerminal& operator=(const RawTerminal&) = delete;
+
+ private:
+  termios saved_{};
+};
+
+enum class Key { kNone, kLeft, kUp, kRight, kDown, kFire, kQuit, kOther };
+
+// The last key pressed within timeout_ms (-1 waits for one); arrows arrive as ESC [ A..D.
+Key read_key(int timeout_ms) {
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  Key key = Key::kNone;
+  while (poll(&p, 1, timeout_ms) > 0) {
+    char buf[64];
+    const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+    if (n <= 0) return Key::kQuit;
+    for (ssize_t i = 0; i < n; ++i) {
+      const char c = buf[i];
+      if (c == 'q' || c == 'Q' || c == 3) return Key::kQuit;  // 3 = Ctrl-C in raw mode
+      if (c == ' ') {
+        key = Key::kFire;
+      } else if (c == '\x1b' && i + 2 < n && buf[i + 1] == '[') {
+        const char arrow = buf[i + 2];
+        key = arrow == 'A'   ? Key::kUp
+              : arrow == 'B' ? Key::kDown
+              : arrow == 'C' ? Key::kRight
+              : arrow == 'D' ? Key::kLeft
+                             : Key::kOther;
+        i += 2;
+      } else {
+        key = Key::kOther;
+      }
+    }
+    timeout_ms = 0;  // drain what is already there, then act
+  }
+  return key;
+}
+
+// The agent action for a key: the full-set action if the game's action set has it, else no-op.
+int agent_action(const envs::MinAtarEnv& env, Key key) {
+  using E = envs::MinAtarEnv;
+  const int full = key == Key::kLeft    ? E::kLeft
+                   : key == Key::kUp    ? E::kUp
+                   : key == Key::kRight ? E::kRight
+                   : key == Key::kDown  ? E::kDown
+                   : key == Key::kFire  ? E::kFire
+                                        : E::kNoop;
+  const std::vector<int>& map = env.action_map();
+  for (size_t i = 0; i < map.size(); ++i)
+    if (map[i] == full) return int(i);
+  for (size_t i = 0; i < map.size(); ++i)
+    if (map[i] == E::kNoop) return int(i);
+  return 0;
+}
+
+// env play: a person plays a MinAtar game, one step per frame.
+struct PlayArgs {
+  EnvArgs env;
+  uint64_t seed = 0;
+  int frame_ms = 150;
+};
+
+void run_play(const PlayArgs& p) {
+  const EnvArgs& a = p.env;
+  if (p.frame_ms < 10 || p.frame_ms > 5000)
+    throw UsageError("env play: --frame-ms must be in [10, 5000], got " +
+                     std::to_string(p.frame_ms));
+  const envs::EnvPtr env = a.make();
+  const auto* game = dynamic_cast<const envs::MinAtarEnv*>(env.get());
+  if (!game) throw UsageError("env play: " + a.id + " is not a MinAtar game");
+  std::vector<float> obs(env->observation_space().numel());
+  RawTerminal terminal;
+  env->reset(p.seed, obs);
+  double ret = 0;
+  int t = 0;
+  for (;;) {
+    // Draw, read the key of this frame, step.
+    std::printf("\x1b[H\x1b[2J%s  t=%d  return=%g\narrows move, space fires, q quits\n%s",
+                a.id.c_str(), t, ret, env->render().c_str());
+    std::fflush(stdout);
+    const Key key = read_key(p.frame_ms);
+    if (key == Key::kQuit) return;
+    const envs::StepResult r = env->step(agent_action(*game, key), obs);
+    ret += r.reward;
+    ++t;
+    if (r.done()) {
+      std::printf(
+          "\x1b[H\x1b[2J%s  episode over (%s) after %d steps, return %g\n%s"
+          "any key plays again, q quits\n",
+          a.id.c_str(), r.terminated ? "terminated" : "truncated", t, ret, env->render().c_str());
+      std::fflush(stdout);
+      if (read_key(-1) == Key::kQuit) return;
+      env->reset(std::nullopt, obs);
+      ret = 0;
+      t = 0;
+    }
+  }
+}
+}  // namespace
+
+void add_env_command(CLI::App& app) {
+  CLI::App* env = app.add_subcommand("env", "list, trace, measure, play and check environments");
+  env->require_subcommand(1);
+
+  env->add_subcommand("list", "the registered ids with their spaces")->callback(run_list);
+
+  auto trace = std::make_shared<TraceArgs>();
+  CLI::App* tr = env->add_subcommand("trace", "reset, set the state, step; one JSON line per step");
+  add_env_args(tr, trace->env);
+  tr->add_option("--state", trace->state, "internal state v1,v2,... (classic control)")
+      ->delimiter(',');
+  tr->add_option("--actions", trace->actions, "actions a1,a2,...")->delimiter(',')->required();
+  tr->add_option("--seed", trace->seed, "reset seed")->capture_default_str();
+  tr->callback([trace] { run_trace(*trace); });
+
+  auto stats = std::make_shared<StatsArgs>();
+  CLI::App* st = env->add_subcommand("stats", "episode return and length of a random policy");
+  add_env_args(st, stats->env);
+  st->add_option("--policy", stats->policy, "policy: random")->capture_default_str();
+  st->add_option("--episodes", stats->episodes, "number of episodes")->capture_default_str();
+  st->add_option("--seed", stats->seed, "seed of the env and the policy")->capture_default_str();
+  st->add_option("--actions", stats->actions, "MinAtar action set: minimal or full");
+  st->callback([stats] { run_stats(*stats); });
+
+  auto play = std::make_shared<PlayArgs>();
+  CLI::App* pl = env->add_subcommand("play", "play a MinAtar game: arrows, space, q to quit");
+  add_env_args(pl, play->env);
+  pl->add_option("--seed", play->seed, "reset seed")->capture_default_str();
+  pl->add_option("--frame-ms", play->frame_ms, "milliseconds per step")->capture_default_str();
+  pl->callback([play] { run_play(*play); });
+
+  auto check = std::make_shared<CheckArgs>();
+  CLI::App* ch = env->add_subcommand("check", "run the env checker; exit status 1 on failure");
+  add_env_args(ch, check->env);
+  ch->add_option("--seed", check->seed, "seed of the checks")->capture_default_str();
+  ch->callback([check] { run_check(*check); });
+}
+
+}  // namespace orthorl::cli

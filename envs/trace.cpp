@@ -1,0 +1,82 @@
+#include "envs/trace.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace orthorl::envs {
+
+namespace {
+// A double with 17 significant digits, always looking like a float ("1.0", not "1").
+void append_number(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  out += buf;
+  bool has_point = false;
+  for (const char* c = buf; *c; ++c) has_point |= (*c == '.' || *c == 'e');
+  if (!has_point) out += ".0";
+}
+
+template <class T>
+void append_array(std::string& out, const std::vector<T>& xs) {
+  out += '[';
+  for (size_t i = 0; i < xs.size(); ++i) {
+    if (i) out += ", ";
+    append_number(out, double(xs[i]));
+  }
+  out += ']';
+}
+}  // namespace
+
+std::vector<TraceStep> trace(Env& env, std::span<const double> state, std::span<const int> actions,
+                             uint64_t seed) {
+  // Refuse bad actions before anything runs.
+  for (size_t t = 0; t < actions.size(); ++t)
+    if (!env.action_space().contains(actions[t]))
+      throw std::invalid_argument(env.id() + ": action " + std::to_string(actions[t]) +
+                                  " (number " + std::to_string(t) + " in the list) is outside " +
+                                  env.action_space().str());
+  std::vector<float> obs(env.observation_space().numel());
+  env.reset(seed, obs);
+  if (!state.empty()) env.set_state(state);
+  // Whether the env exposes its state decides the "state" field once.
+  bool exposes_state = true;
+  try {
+    env.state();
+  } catch (const std::invalid_argument&) {
+    exposes_state = false;
+  }
+  // Step until the actions run out or the episode ends.
+  std::vector<TraceStep> steps;
+  for (size_t t = 0; t < actions.size(); ++t) {
+    TraceStep s;
+    s.t = int(t);
+    s.result = env.step(actions[t], obs);
+    if (exposes_state) s.state = env.state();
+    s.obs = obs;
+    steps.push_back(std::move(s));
+    if (steps.back().result.done()) break;
+  }
+  return steps;
+}
+
+std::string to_json(const TraceStep& step) {
+  std::string out = "{\"t\": " + std::to_string(step.t) + ", \"state\": ";
+  append_array(out, step.state);
+  out += ", \"obs\": ";
+  append_array(out, step.obs);
+  out += ", \"reward\": ";
+  append_number(out, step.result.reward);
+  out += ", \"terminated\": ";
+  out += step.result.terminated ? "true" : "false";
+  out += ", \"truncated\": ";
+  out += step.result.truncated ? "true" : "false";
+  out += '}';
+  return out;
+}
+
+}  // namespace orthorl::envs

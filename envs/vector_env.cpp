@@ -1,0 +1,182 @@
+#include "envs/vector_env.hpp"
+
+#include <cstring>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "tensor/rng.hpp"
+
+namespace orthorl::envs {
+
+VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) : num_threads_(num_threads) {
+  if (n <= 0) throw std::invalid_argument("VectorEnv: n must be >= 1, got " + std::to_string(n));
+  if (num_threads < 0)
+    throw std::invalid_argument("VectorEnv: num_threads must be >= 0 (0 = OpenMP's default), got " +
+                                std::to_string(num_threads));
+  // Make the copies and check that they agree on their spaces.
+  for (int i = 0; i < n; ++i) {
+    envs_.push_back(make_env());
+    if (!envs_.back()) throw std::invalid_argument("VectorEnv: the factory returned no env");
+    if (envs_.back()->observation_space().str() != envs_[0]->observation_space().str() ||
+        envs_.back()->action_space().str() != envs_[0]->action_space().str())
+      throw std::invalid_argument("VectorEnv: copy " + std::to_string(i) + " (" +
+                                  envs_.back()->id() + ") has other spaces than copy 0 (" +
+                                  envs_[0]->id() + ")");
+  }
+  obs_size_ = envs_[0]->observation_space().numel();
+  obs_.assign(size_t(n) * obs_size_, 0.0f);
+  final_obs_.assign(size_t(n) * obs_size_, 0.0f);
+  rewards_.assign(n, 0.0);
+  terminated_.assign(n, 0);
+  truncated_.assign(n, 0);
+  running_return_.assign(n, 0.0);
+  episode_return_.assign(n, 0.0);
+  running_length_.assign(n, 0);
+  episode_length_.assign(n, 0);
+  errors_.assign(n, nullptr);
+}
+
+void VectorEnv::reset(uint64_t seed) {
+  // Copy i gets its own seed from stream kStreamEnv + i; its later resets continue its stream.
+  for (int i = 0; i < num_envs(); ++i) {
+    const uint64_t copy_seed = Rng(seed, Rng::kStreamEnv + uint64_t(i)).next();
+    envs_[i]->reset(copy_seed, std::span<float>(obs_).subspan(size_t(i) * obs_size_, obs_size_));
+  }
+  std::copy(obs_.begin(), obs_.end(), final_obs_.begin());
+  std::fill(rewards_.begin(), rewards_.end(), 0.0);
+  std::fill(terminated_.begin(), terminated_.end(), 0);
+  std::fill(truncated_.begin(), truncated_.end(), 0);
+  std::fill(running_return_.begin(), running_return_.end(), 0.0);
+  std::fill(running_length_.begin(), running_length_.end(), 0);
+  std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
+  std::fill(episode_length_.begin(), episode_length_.end(), 0);
+  started_ = true;
+}
+
+void VectorEnv::step(std::span<const int> actions) {
+  // Bad input is refused before any copy moves.
+  const int n = num_envs();
+  if (!started_) throw std::logic_error("VectorEnv: step() before reset()");
+  if (int(actions.size()) != n)
+    throw std::invalid_argument("VectorEnv: got " + std::to_string(actions.size()) +
+                                " actions, expected one per copy (" + std::to_string(n) + ")");
+  for (int i = 0; i < n; ++i)
+    if (!action_space().contains(actions[i]))
+      throw std::invalid_argument("VectorEnv: action " + std::to_string(actions[i]) + " for copy " +
+                                  std::to_string(i) + " is outside " + action_space().str());
+
+  // Each copy steps into its final_obs slot, then resets into or copies to its obs slot.
+  const int threads = num_threads_ > 0 ? num_threads_ : omp_get_max_threads();
+  const size_t o = size_t(obs_size_);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    try {
+      const std::span<float> fin(final_obs_.data() + i * o, o), next(obs_.data() + i * o, o);
+      const StepResult r = envs_[i]->step(actions[i], fin);
+      rewards_[i] = r.reward;
+      terminated_[i] = r.terminated;
+      truncated_[i] = r.truncated;
+      running_return_[i] += r.reward;
+      running_length_[i] += 1;
+      if (r.done()) {
+        episode_return_[i] = running_return_[i];
+        episode_length_[i] = running_length_[i];
+        running_return_[i] = 0.0;
+        running_length_[i] = 0;
+        envs_[i]->reset(std::nullopt, next);
+      } else {
+        std::copy(fin.begin(), fin.end(), next.begin());
+      }
+    } catch (...) {
+      errors_[i] = std::current_exception();
+    }
+  }
+
+  // An exception inside the parallel loop is rethrown here, the lowest copy's first.
+  for (int i = 0; i < n; ++i)
+    if (errors_[i]) {
+      const std::exception_ptr e = errors_[i];
+      std::fill(errors_.begin(), errors_.end(), nullptr);
+      std::rethrow_exception(e);
+    }
+}
+
+namespace {
+
+// Length-prefixed byte records, for the snapshot.
+template <typename U>
+void put_vec(std::string& out, const std::vector<U>& v) {
+  const uint64_t n = v.size() * sizeof(U);
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out.append(reinterpret_cast<const char*>(v.data()), n);
+}
+
+std::string_view take_record(std::string_view& in) {
+  uint64_t n;
+  if (in.size() < sizeof n) throw std::invalid_argument("VectorEnv snapshot is truncated");
+  std::memcpy(&n, in.data(), sizeof n);
+  in.remove_prefix(sizeof n);
+  if (in.size() < n) throw std::invalid_argument("VectorEnv snapshot is truncated");
+  const std::string_view rec = in.substr(0, n);
+  in.remove_prefix(n);
+  return rec;
+}
+
+template <typename U>
+void take_vec(std::string_view& in, std::vector<U>& v) {
+  const std::string_view rec = take_record(in);
+  if (rec.size() != v.size() * sizeof(U))
+    throw std::invalid_argument("VectorEnv snapshot does not match this vector env's size");
+  std::memcpy(v.data(), rec.data(), rec.size());
+}
+
+}  // namespace
+
+std::string VectorEnv::snapshot() const {
+  if (!started_) throw std::logic_error("VectorEnv: snapshot() before reset()");
+  std::string out;
+  const std::vector<int32_t> header = {num_envs(), obs_size_};
+  put_vec(out, header);
+  for (const auto& e : envs_) {
+    const std::string s = e->snapshot();
+    put_vec(out, std::vector<char>(s.begin(), s.end()));
+  }
+  put_vec(out, obs_);
+  put_vec(out, final_obs_);
+  put_vec(out, rewards_);
+  put_vec(out, terminated_);
+  put_vec(out, truncated_);
+  put_vec(out, running_return_);
+  put_vec(out, episode_return_);
+  put_vec(out, running_length_);
+  put_vec(out, episode_length_);
+  return out;
+}
+
+void VectorEnv::restore(std::string_view in) {
+  std::vector<int32_t> header(2);
+  take_vec(in, header);
+  if (header[0] != num_envs() || header[1] != obs_size_)
+    throw std::invalid_argument("VectorEnv snapshot of " + std::to_string(header[0]) +
+                                " copies with observations of " + std::to_string(header[1]) +
+                                ", this one has " + std::to_string(num_envs()) + " and " +
+                                std::to_string(obs_size_));
+  for (auto& e : envs_) e->restore(take_record(in));
+  take_vec(in, obs_);
+  take_vec(in, final_obs_);
+  take_vec(in, rewards_);
+  take_vec(in, terminated_);
+  take_vec(in, truncated_);
+  take_vec(in, running_return_);
+  take_vec(in, episode_return_);
+  take_vec(in, running_length_);
+  take_vec(in, episode_length_);
+  if (!in.empty()) throw std::invalid_argument("VectorEnv snapshot has trailing bytes");
+  started_ = true;
+}
+
+}  // namespace orthorl::envs

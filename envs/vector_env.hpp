@@ -1,0 +1,80 @@
+// VectorEnv: N copies of one env, stepped in parallel with OpenMP.
+//
+// N = number of copies, O = observation_space().numel() of one copy.
+//
+// Seeding: reset(s) resets copy i with the seed Rng(s, Rng::kStreamEnv + i).next(), so every
+// copy owns its random stream; later resets of a copy continue its stream (reset without a seed).
+// Parallelism: one `omp parallel for` over copies, each copy writing only its own slots, so the
+// results are the same bytes at any thread count.
+//
+// Autoreset mode: SAME_STEP (Gymnasium's AutoresetMode.SAME_STEP). When copy i ends on a step
+// (terminated or truncated), that step reports the ended episode's reward, terminated and
+// truncated, and the copy is reset within the same step:
+//   obs()        row i is the first observation of the new episode (what to act on next);
+//   final_obs()  row i is the observation the step produced before any reset: the ended
+//                episode's last observation, for bootstrapping on truncation. For copies that did
+//                not end it equals obs() row i, so final_obs() is always s_{t+1} of the
+//                transition just taken;
+//   episode_return() / episode_length() row i hold the just-finished episode's undiscounted
+//                return and step count (valid where done(i)).
+// A step allocates nothing on the heap (the copies' own step() and reset() aside).
+#pragma once
+
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "envs/env.hpp"
+
+namespace orthorl::envs {
+
+class VectorEnv {
+ public:
+  using Factory = std::function<EnvPtr()>;
+
+  // n copies made by make_env; num_threads 0 uses OpenMP's default.
+  VectorEnv(int n, const Factory& make_env, int num_threads = 0);
+
+  int num_envs() const { return int(envs_.size()); }
+  int obs_size() const { return obs_size_; }  // O
+  const Space& observation_space() const { return envs_[0]->observation_space(); }
+  const Space& action_space() const { return envs_[0]->action_space(); }
+  Env& env(int i) { return *envs_.at(i); }
+
+  // Reset every copy (seed rule above) and write obs().
+  void reset(uint64_t seed);
+  // Step copy i with actions[i] (N actions, each inside the action space), autoresetting.
+  void step(std::span<const int> actions);
+
+  std::span<const float> obs() const { return obs_; }                  // (N, O)
+  std::span<const float> final_obs() const { return final_obs_; }      // (N, O)
+  std::span<const double> rewards() const { return rewards_; }         // (N)
+  std::span<const uint8_t> terminated() const { return terminated_; }  // (N), 0/1
+  std::span<const uint8_t> truncated() const { return truncated_; }    // (N), 0/1
+  bool done(int i) const { return terminated_[i] || truncated_[i]; }
+  std::span<const double> episode_return() const { return episode_return_; }  // (N)
+  std::span<const int> episode_length() const { return episode_length_; }     // (N)
+
+  // Every copy's snapshot (Env::snapshot) and the buffers above, for checkpoints:
+  // restore(snapshot()) continues with the same bytes as if nothing happened.
+  std::string snapshot() const;
+  void restore(std::string_view bytes);
+
+ private:
+  std::vector<EnvPtr> envs_;
+  int obs_size_;
+  int num_threads_;
+  bool started_ = false;
+  std::vector<float> obs_, final_obs_;
+  std::vector<double> rewards_;
+  std::vector<uint8_t> terminated_, truncated_;
+  std::vector<double> running_return_, episode_return_;
+  std::vector<int> running_length_, episode_length_;
+  std::vector<std::exception_ptr> errors_;  // a copy's exception, rethrown after the loop
+};
+
+}  // namespace orthorl::envs

@@ -1,0 +1,82 @@
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "countdown_env.hpp"
+#include "envs/classic/cartpole.hpp"
+#include "envs/trace.hpp"
+#include "golden_trajectory.hpp"
+
+using orthorl::envs::CartPole;
+using orthorl::envs::to_json;
+using orthorl::envs::trace;
+
+TEST_CASE("env trace writes the documented JSON object per step and stops at the episode's end") {
+  // Reference case 33: from x = 2.4 exactly, two steps until termination, ten actions given.
+  const auto cases = orthorl::test::load_golden_cases("gymnasium_cartpole_v1_sample.jsonl");
+  const nlohmann::json* c = nullptr;
+  for (const auto& k : cases)
+    if (k["case_id"] == 33) c = &k;
+  REQUIRE(c);
+  CartPole env;
+  const auto state = (*c)["initial_state"].get<std::vector<double>>();
+  const auto actions = (*c)["actions"].get<std::vector<int>>();
+  const auto steps = trace(env, state, actions);
+  REQUIRE(steps.size() == 2);
+  for (int t = 0; t < 2; ++t) {
+    const std::string line = to_json(steps[t]);
+    CHECK(line.find('\n') == std::string::npos);
+    const nlohmann::json j = nlohmann::json::parse(line);
+    // Exactly the documented keys, with the reference's values, round-tripping exactly.
+    std::vector<std::string> keys;
+    for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+    CHECK(keys ==
+          std::vector<std::string>{"obs", "reward", "state", "t", "terminated", "truncated"});
+    CHECK(j["t"].is_number_integer());
+    CHECK(j["t"] == t);
+    CHECK(j["state"].get<std::vector<double>>() == (*c)["state"][t].get<std::vector<double>>());
+    CHECK(j["obs"].get<std::vector<double>>() == (*c)["obs"][t].get<std::vector<double>>());
+    CHECK(j["reward"].is_number_float());
+    CHECK(j["reward"] == 1.0);
+    CHECK(j["terminated"] == (*c)["terminated"][t]);
+    CHECK(j["truncated"] == false);
+  }
+  CHECK(to_json(steps[1]).find("\"reward\": 1.0, \"terminated\": true, \"truncated\": false}") !=
+        std::string::npos);
+}
+
+TEST_CASE("env trace writes 17 significant digits") {
+  CartPole env;
+  const std::vector<double> state = {0.1, 0.2, 0.03, -0.4};
+  const auto steps = trace(env, state, std::vector<int>{1});
+  REQUIRE(steps.size() == 1);
+  const std::string line = to_json(steps[0]);
+  char want[64];
+  std::snprintf(want, sizeof want, "\"state\": [%.17g, ", steps[0].state[0]);
+  CHECK(line.find(want) != std::string::npos);
+  CHECK(std::string(want).size() > 20);
+}
+
+TEST_CASE("env trace refuses an action outside the space before stepping, and bad states") {
+  CartPole env;
+  CHECK_THROWS_WITH_AS(trace(env, {}, std::vector<int>{1, 0, 2}),
+                       "CartPole-v1: action 2 (number 2 in the list) is outside Discrete(2)",
+                       std::invalid_argument);
+  CHECK_THROWS_AS(trace(env, std::vector<double>{0, 0}, std::vector<int>{1}),
+                  std::invalid_argument);
+}
+
+TEST_CASE("env trace of an env that keeps its state private writes an empty state") {
+  orthorl::test::CountdownEnv env(3);
+  const auto steps = trace(env, {}, std::vector<int>(10, 0), 4);
+  REQUIRE(!steps.empty());
+  CHECK(steps.size() <= 3);
+  CHECK(steps.back().result.terminated);
+  const nlohmann::json j = nlohmann::json::parse(to_json(steps[0]));
+  CHECK(j["state"].empty());
+  CHECK(j["obs"].size() == 2);
+  CHECK_THROWS_AS(trace(env, std::vector<double>{1.0}, std::vector<int>{0}), std::invalid_argument);
+}

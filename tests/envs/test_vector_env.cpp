@@ -1,0 +1,190 @@
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <stdexcept>
+#include <vector>
+
+#include "countdown_env.hpp"
+#include "envs/classic/cartpole.hpp"
+#include "envs/vector_env.hpp"
+#include "tensor/rng.hpp"
+
+using orthorl::Rng;
+using orthorl::envs::CartPole;
+using orthorl::envs::EnvPtr;
+using orthorl::envs::VectorEnv;
+using orthorl::test::CountdownEnv;
+
+// Count heap allocations through operator new, to show that a vector step makes none.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+EnvPtr make_cartpole() { return std::make_unique<CartPole>(); }
+
+// Every output of one step, as bytes.
+std::vector<unsigned char> snapshot(const VectorEnv& v) {
+  std::vector<unsigned char> out;
+  auto add = [&out](const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    out.insert(out.end(), b, b + n);
+  };
+  add(v.obs().data(), v.obs().size_bytes());
+  add(v.final_obs().data(), v.final_obs().size_bytes());
+  add(v.rewards().data(), v.rewards().size_bytes());
+  add(v.terminated().data(), v.terminated().size_bytes());
+  add(v.truncated().data(), v.truncated().size_bytes());
+  add(v.episode_return().data(), v.episode_return().size_bytes());
+  add(v.episode_length().data(), v.episode_length().size_bytes());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("vector env copy i is reset with the seed Rng(s, kStreamEnv + i).next()") {
+  VectorEnv v(3, make_cartpole, 1);
+  v.reset(42);
+  for (int i = 0; i < 3; ++i) {
+    CartPole single;
+    std::vector<float> obs(4);
+    single.reset(Rng(42, Rng::kStreamEnv + i).next(), obs);
+    CHECK(std::memcmp(obs.data(), v.obs().data() + 4 * i, 4 * sizeof(float)) == 0);
+  }
+  CHECK(std::memcmp(v.obs().data(), v.obs().data() + 4, 4 * sizeof(float)) != 0);
+}
+
+TEST_CASE("an ended copy reports its last step and is reset within the same step") {
+  VectorEnv v(
+      4, [] { return std::make_unique<CountdownEnv>(6); }, 1);
+  v.reset(9);
+  std::vector<int> lengths, steps(4, 0), episodes_ended(4, 0);
+  for (int i = 0; i < 4; ++i) lengths.push_back(dynamic_cast<CountdownEnv&>(v.env(i)).length());
+  std::vector<int> actions(4, 0);
+  for (int t = 1; t <= 20; ++t) {
+    std::vector<float> tags(4);
+    for (int i = 0; i < 4; ++i) tags[i] = v.obs()[2 * i + 1];
+    v.step(actions);
+    for (int i = 0; i < 4; ++i) {
+      CAPTURE(i);
+      CAPTURE(t);
+      const auto& env = dynamic_cast<CountdownEnv&>(v.env(i));
+      const bool ends = ++steps[i] == lengths[i];
+      CHECK(v.done(i) == ends);
+      CHECK(bool(v.terminated()[i]) == ends);
+      CHECK_FALSE(v.truncated()[i]);
+      CHECK(v.rewards()[i] == double(steps[i]));
+      if (ends) {
+        // final_obs is the ended episode's last observation; obs is the new episode's first.
+        CHECK(v.final_obs()[2 * i] == 0.0f);
+        CHECK(v.final_obs()[2 * i + 1] == tags[i]);
+        CHECK(v.obs()[2 * i] == float(env.length()));
+        CHECK(v.obs()[2 * i + 1] == env.tag());
+        CHECK(v.episode_length()[i] == lengths[i]);
+        CHECK(v.episode_return()[i] == lengths[i] * (lengths[i] + 1) / 2.0);
+        lengths[i] = env.length();
+        steps[i] = 0;
+        ++episodes_ended[i];
+      } else {
+        CHECK(std::memcmp(v.final_obs().data() + 2 * i, v.obs().data() + 2 * i, 8) == 0);
+      }
+    }
+  }
+  for (int i = 0; i < 4; ++i) CHECK(episodes_ended[i] >= 3);
+}
+
+TEST_CASE("a truncated copy keeps its final observation for bootstrapping (CartPole at step 500)") {
+  VectorEnv v(2, make_cartpole, 1);
+  v.reset(1);
+  // Copy 0 sits by the wall and crosses it; copy 1 is pushed to the 500-step limit.
+  std::vector<double> s0 = {2.39, 1.0, 0.0, 0.0};
+  v.env(0).set_state(s0);
+  std::vector<int> actions = {1, 0};
+  v.step(actions);
+  CHECK(v.terminated()[0]);
+  CHECK_FALSE(v.truncated()[0]);
+  CHECK(v.final_obs()[0] == float(2.39 + 0.02 * 1.0));
+  CHECK(std::abs(v.obs()[0]) < 0.05f);
+  CHECK(v.episode_length()[0] == 1);
+  CHECK(v.episode_return()[0] == 1.0);
+  for (int t = 2; t <= 500; ++t) {
+    v.env(1).set_state(std::vector<double>{0.0, 0.0, 0.0, 0.0});
+    v.env(0).set_state(std::vector<double>{0.0, 0.0, 0.0, 0.0});
+    v.step(actions);
+  }
+  CHECK(v.truncated()[1]);
+  CHECK_FALSE(v.terminated()[1]);
+  // The final observation is what the 500th step produced; obs is the next episode's first.
+  CartPole single;
+  std::vector<float> last(4);
+  single.reset(0, last);
+  single.set_state(std::vector<double>{0.0, 0.0, 0.0, 0.0});
+  single.step(0, last);
+  CHECK(std::memcmp(v.final_obs().data() + 4, last.data(), 4 * sizeof(float)) == 0);
+  CHECK(std::memcmp(v.obs().data() + 4, last.data(), 4 * sizeof(float)) != 0);
+  CHECK(std::abs(v.obs()[4]) < 0.05f);
+  CHECK(v.episode_length()[1] == 500);
+  CHECK(v.episode_return()[1] == 500.0);
+  // Copy 0 restarted after its first step and has run 499 steps of its second episode.
+  CHECK_FALSE(v.done(0));
+  CHECK(v.episode_length()[0] == 1);
+}
+
+TEST_CASE("vector env results are the same bytes on one and on two OpenMP threads") {
+  VectorEnv one(16, make_cartpole, 1), two(16, make_cartpole, 2);
+  one.reset(5);
+  two.reset(5);
+  Rng actions(5, Rng::kStreamAgent);
+  std::vector<int> a(16);
+  int episodes = 0;
+  for (int t = 0; t < 400; ++t) {
+    for (int& x : a) x = int(actions.integer(2));
+    one.step(a);
+    two.step(a);
+    REQUIRE(snapshot(one) == snapshot(two));
+    for (int i = 0; i < 16; ++i) episodes += one.done(i);
+  }
+  CHECK(episodes > 100);
+}
+
+TEST_CASE("a vector env step allocates nothing on the heap") {
+  VectorEnv v(8, make_cartpole, 2);
+  v.reset(3);
+  std::vector<int> a(8, 1);
+  for (int t = 0; t < 50; ++t) v.step(a);
+  const long before = g_allocations.load();
+  for (int t = 0; t < 2000; ++t) {
+    a[t % 8] ^= 1;
+    v.step(a);
+  }
+  CHECK(g_allocations.load() == before);
+}
+
+TEST_CASE("vector env refuses bad actions before stepping and rethrows a copy's error") {
+  VectorEnv v(3, make_cartpole, 2);
+  std::vector<int> a = {0, 1, 0};
+  CHECK_THROWS_AS(v.step(a), std::logic_error);
+  v.reset(0);
+  const std::vector<float> before(v.obs().begin(), v.obs().end());
+  CHECK_THROWS_WITH_AS(v.step(std::vector<int>{0, 1}),
+                       "VectorEnv: got 2 actions, expected one per copy (3)",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(v.step(std::vector<int>{0, 2, 0}),
+                       "VectorEnv: action 2 for copy 1 is outside Discrete(2)",
+                       std::invalid_argument);
+  CHECK(std::vector<float>(v.obs().begin(), v.obs().end()) == before);
+  // A copy whose state diverges throws inside the parallel loop; the error reaches the caller.
+  v.env(2).set_state(std::vector<double>{0, 0, 0, 1e200});
+  CHECK_THROWS_AS(v.step(a), std::invalid_argument);
+  CHECK_THROWS_AS(VectorEnv(0, make_cartpole), std::invalid_argument);
+}
