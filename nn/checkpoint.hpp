@@ -32,6 +32,7 @@ class Checkpoint {
   template <typename T>
   void get(const std::string& name, TensorT<T>& out) const;
   const std::string& bytes(const std::string& name) const;
+  const Entry& entry(const std::string& name) const { return find(name); }
   std::vector<std::string> names(const std::string& prefix = "") const;
 
   std::string serialize() const;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/StdVector>
 #include <array>
 #include <cassert>
 #include <cstdint>
@@ -105,7 +106,10 @@ class TensorT {
  private:
   Shape shape_;
   int64_t numel_ = 0;
-  std::vector<T> data_;
+  // 64-byte aligned storage: Eigen's vectorised reductions peel a head up to the first aligned
+  // element, so an unaligned buffer would change the summation order, and with it the low bits,
+  // from one allocation to the next (the determinism contract forbids that).
+  std::vector<T, Eigen::aligned_allocator<T>> data_;
 };
 
 using Tensor = TensorT<float>;

@@ -1,0 +1,171 @@
+// End-to-end tests of the orthorl binary: train, sweep and report on tiny budgets, bad input,
+// and a run killed with SIGKILL (and stopped with SIGTERM) that resumes bit-identically.
+#include <doctest/doctest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "nn/checkpoint.hpp"
+#include "tensor/atomic_file.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using orthorl::read_file;
+
+namespace {
+
+std::string tmpdir(const std::string& name) {
+  const auto p = fs::temp_directory_path() / ("orthorl_cli_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+// Starts the binary with args, its output appended to log; returns the pid.
+pid_t start(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> all = {ORTHORL_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, all[0].c_str(), &fa, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& args, const std::string& log = "/dev/null") {
+  return wait_exit(start(args, log));
+}
+
+std::vector<std::string> train_args(const std::string& out, const std::string& steps) {
+  return {"train", "--preset", "cartpole-dqn", "--k", "2", "--seed", "1", "--steps", steps,
+          "--set", "learning_starts=1000", "--set", "buffer_size=3000", "--set", "batch_size=32",
+          "--set", "epsilon_anneal_time=5000", "--set", "num_evals=20", "--set", "test_envs=8",
+          "--set", "checkpoint_every_evals=1", "--out", out};
+}
+
+// metrics.csv without the wall-clock columns.
+std::string metrics_without_wall(const std::string& dir) {
+  std::stringstream in(read_file(dir + "/metrics.csv")), out;
+  for (std::string line; std::getline(in, line);) {
+    std::stringstream cells(line);
+    int c = 0;
+    for (std::string cell; std::getline(cells, cell, ','); ++c)
+      if (c != 1 && c != 2) out << cell << ',';
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string state_without_wall(const std::string& dir) {
+  const auto ck = orthorl::nn::Checkpoint::load(dir + "/checkpoint/state.ckpt");
+  orthorl::nn::Checkpoint rest;
+  for (const auto& name : ck.names())
+    if (name != "counters" && name != "writer") rest.put(name, ck.entry(name));
+  return rest.serialize();
+}
+
+bool wait_for(const std::function<bool()>& cond, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (cond()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("a run killed with SIGKILL, then stopped with SIGTERM, resumes bit-identically") {
+  const std::string full = tmpdir("full"), cut = tmpdir("cut");
+  REQUIRE(run(train_args(full, "40000")) == 0);
+  // Kill hard as soon as the first checkpoint exists.
+  pid_t pid = start(train_args(cut, "40000"), "/dev/null");
+  REQUIRE(wait_for([&] { return fs::exists(cut + "/checkpoint/state.ckpt"); }, 120));
+  ::kill(pid, SIGKILL);
+  CHECK(wait_exit(pid) == 128 + SIGKILL);
+  REQUIRE(!fs::exists(cut + "/summary.json"));
+  // Resume, and stop it again politely once it has moved on.
+  auto resume = train_args(cut, "40000");
+  resume.push_back("--resume");
+  pid = start(resume, cut + "/log.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(pid, SIGTERM);
+  const int code = wait_exit(pid);
+  CHECK((code == 3 || code == 0));  // 0 if it finished before the signal arrived
+  if (code == 3) REQUIRE(run(resume, cut + "/log.txt") == 0);
+  CHECK(metrics_without_wall(full) == metrics_without_wall(cut));
+  CHECK(state_without_wall(full) == state_without_wall(cut));
+}
+
+TEST_CASE("sweep, rerun and report write parseable files and refuse a different grid") {
+  const std::string out = tmpdir("sweep");
+  const std::vector<std::string> sweep = {
+      "sweep", "--preset", "cartpole-dqn", "--k", "none,2", "--seeds", "2", "--steps", "3000",
+      "--set", "learning_starts=500", "--set", "num_evals=3", "--set", "test_envs=4",
+      "--jobs", "2", "--out", out};
+  REQUIRE(run(sweep) == 0);
+  for (const char* v : {"none", "fixed-k2"})
+    for (int s = 0; s < 2; ++s) {
+      const std::string dir = out + "/CartPole-v1/" + v + "/seed" + std::to_string(s);
+      CHECK(nlohmann::json::parse(read_file(dir + "/summary.json"))["status"] == "finished");
+      CHECK(nlohmann::json::parse(read_file(dir + "/config.json")).contains("build"));
+      CHECK(read_file(dir + "/metrics.csv").find("env_steps,") == 0);
+    }
+  // A rerun skips everything; another grid in the same directory is refused with status 2.
+  const std::string log = out + "/rerun.txt";
+  REQUIRE(run(sweep, log) == 0);
+  CHECK(read_file(log).find("4 already finished") != std::string::npos);
+  auto other = sweep;
+  other[4] = "none,4";
+  CHECK(run(other) == 2);
+  // The report reads it all.
+  REQUIRE(run({"report", out, "--no-plots", "--resamples", "1000"}) == 0);
+  CHECK(nlohmann::json::parse(read_file(out + "/report.json")).is_object());
+  CHECK(nlohmann::json::parse(read_file(out + "/scores_rliable.json")).is_object());
+}
+
+TEST_CASE("bad input stops with one sentence and status 2") {
+  const std::string out = tmpdir("bad");
+  const std::string log = out + ".log";
+  fs::remove(log);
+  CHECK(run({"train", "--preset", "pong-dqn", "--out", out}, log) == 2);
+  CHECK(run({"train", "--k", "200", "--out", out}, log) == 2);
+  CHECK(run({"train", "--set", "learning_rate=1", "--out", out}, log) == 2);
+  CHECK(run({"train", "--set", "lr=fast", "--out", out}, log) == 2);
+  CHECK(run({"train", "--projection", "frozen", "--out", out}, log) == 2);
+  CHECK(run({"train", "--set", "env=Pong-v5", "--out", out}, log) == 2);
+  CHECK(run({"train", "--out", out, "--resume"}, log) == 2);
+  CHECK(run({"report", out + "/nothing-here"}, log) == 2);
+  CHECK(run({"frobnicate"}, log) == 2);
+  // A corrupt checkpoint is refused, and the file is left as it was.
+  fs::create_directories(out + "/checkpoint");
+  orthorl::atomic_write_file(out + "/checkpoint/state.ckpt", "ORTHORL garbage");
+  CHECK(run({"train", "--steps", "2000", "--out", out, "--resume"}, log) == 2);
+  CHECK(read_file(out + "/checkpoint/state.ckpt") == "ORTHORL garbage");
+  const std::string text = read_file(log);
+  CHECK(text.find("unknown preset 'pong-dqn'") != std::string::npos);
+  CHECK(text.find("k = 200") != std::string::npos);
+  CHECK(text.find("unknown config key 'learning_rate'") != std::string::npos);
+  CHECK(text.find("not an orthorl checkpoint") != std::string::npos);
+}

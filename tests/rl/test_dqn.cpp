@@ -1,0 +1,210 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "nn/checkpoint.hpp"
+#include "rl/dqn.hpp"
+#include "rl/run_layout.hpp"
+#include "tensor/atomic_file.hpp"
+
+using namespace orthorl;
+using namespace orthorl::rl;
+
+namespace {
+
+// Three steps per episode; obs = (t); reward 1 per step; ends at t = 3 by termination or by a
+// time limit (truncation), as constructed.
+class ThreeStepEnv : public envs::Env {
+ public:
+  explicit ThreeStepEnv(bool truncate) : truncate_(truncate) {
+    obs_ = envs::Space::box({1}, {0}, {3});
+    act_ = envs::Space::discrete(2);
+  }
+  std::string id() const override { return "ThreeStep"; }
+  const envs::Space& observation_space() const override { return obs_; }
+  const envs::Space& action_space() const override { return act_; }
+  void reset(std::optional<uint64_t>, std::span<float> o) override {
+    t_ = 0;
+    o[0] = 0;
+  }
+  envs::StepResult step(int, std::span<float> o) override {
+    ++t_;
+    o[0] = float(t_);
+    envs::StepResult r;
+    r.reward = 1;
+    (truncate_ ? r.truncated : r.terminated) = t_ == 3;
+    return r;
+  }
+  std::string render() const override { return "t=" + std::to_string(t_); }
+
+ private:
+  bool truncate_;
+  int t_ = 0;
+  envs::Space obs_, act_;
+};
+
+// The TD targets of the three stored transitions with Q_target(s', .) = (s', 2 s').
+std::vector<float> targets_of_three_steps(bool truncate, double gamma) {
+  envs::VectorEnv venv(1, [truncate] { return std::make_unique<ThreeStepEnv>(truncate); }, 1);
+  venv.reset(0);
+  ReplayBuffer buf(8, 1);
+  const std::vector<int> actions = {0};
+  for (int t = 0; t < 3; ++t) {
+    const std::vector<float> before(venv.obs().begin(), venv.obs().end());
+    venv.step(actions);
+    store_step(buf, before, actions, venv);
+  }
+  // Sample until each of the three slots has been seen (sampling is uniform with replacement).
+  Rng rng(1);
+  ReplayBuffer::Batch b;
+  buf.sample(64, rng, b);
+  std::vector<float> y_of_s(3, -1);
+  Tensor q_next(Shape{64, 2});
+  for (int i = 0; i < 64; ++i) {
+    q_next[2 * i] = b.next_obs[i];
+    q_next[2 * i + 1] = 2 * b.next_obs[i];
+  }
+  Tensor y;
+  td_targets(b.reward, b.not_terminated, q_next, gamma, y);
+  for (int i = 0; i < 64; ++i) y_of_s[int(b.obs[i])] = y[i];
+  return y_of_s;
+}
+
+std::string tmpdir(const std::string& name) {
+  const auto p = std::filesystem::temp_directory_path() / ("orthorl_dqn_" + name);
+  std::filesystem::remove_all(p);
+  return p.string();
+}
+
+DqnConfig tiny_config() {
+  DqnConfig c = dqn_preset("cartpole-dqn");
+  c.total_timesteps = 6000;
+  c.learning_starts = 1000;
+  c.buffer_size = 2000;
+  c.batch_size = 32;
+  c.epsilon_anneal_time = 3000;
+  c.num_evals = 6;
+  c.test_envs = 8;
+  c.checkpoint_every_evals = 1;
+  return c;
+}
+
+// metrics.csv without the wall-clock columns (wall_seconds, steps_per_second).
+std::string metrics_without_wall(const std::string& dir) {
+  std::stringstream in(read_file(dir + "/metrics.csv")), out;
+  for (std::string line; std::getline(in, line);) {
+    std::stringstream cells(line);
+    int c = 0;
+    for (std::string cell; std::getline(cells, cell, ','); ++c)
+      if (c != 1 && c != 2) out << cell << ',';
+    out << '\n';
+  }
+  return out.str();
+}
+
+// Every checkpoint entry but those holding wall-clock time (counters, writer), as bytes.
+std::string state_without_wall(const std::string& dir) {
+  const auto ck = nn::Checkpoint::load(dir + "/checkpoint/state.ckpt");
+  nn::Checkpoint rest;
+  for (const auto& name : ck.names())
+    if (name != "counters" && name != "writer") rest.put(name, ck.entry(name));
+  return rest.serialize();
+}
+
+}  // namespace
+
+TEST_CASE("truncation bootstraps from the final observation, termination does not (3 steps)") {
+  const double gamma = 0.5;
+  // Q_target(s', .) = (s', 2 s') so max = 2 s'. Transitions: s=0 -> s'=1, 1 -> 2, 2 -> 3 (end).
+  const auto trunc = targets_of_three_steps(true, gamma);
+  CHECK(trunc[0] == doctest::Approx(1 + 0.5 * 2));
+  CHECK(trunc[1] == doctest::Approx(1 + 0.5 * 4));
+  CHECK(trunc[2] == doctest::Approx(1 + 0.5 * 6));  // truncated: bootstrap from s' = 3
+  const auto term = targets_of_three_steps(false, gamma);
+  CHECK(term[0] == doctest::Approx(2.0));
+  CHECK(term[1] == doctest::Approx(3.0));
+  CHECK(term[2] == doctest::Approx(1.0));  // terminated: no bootstrap
+}
+
+TEST_CASE("DQN on CartPole with a small budget learns far above the random policy") {
+  DqnConfig c = dqn_preset("cartpole-dqn");
+  c.total_timesteps = 40000;
+  c.learning_starts = 2000;
+  c.epsilon_anneal_time = 15000;
+  c.target_update_interval = 200;
+  c.lr = 1e-3;
+  c.num_evals = 4;
+  c.test_envs = 32;
+  c.k = 4;
+  const TrainResult r = train_dqn(c, 0, {});
+  CHECK(r.status == "finished");
+  CHECK(r.env_steps == 40000);
+  CHECK(r.metrics.size() == 4);
+  // A uniform-random policy averages about 22 steps on CartPole.
+  CHECK(r.final_eval_return > 100);
+}
+
+TEST_CASE("a run gives identical bytes at 1 and 2 threads") {
+  DqnConfig c = tiny_config();
+  const std::string a = tmpdir("t1"), b = tmpdir("t2");
+  c.threads = 1;
+  train_dqn(c, 3, {a});
+  c.threads = 2;
+  train_dqn(c, 3, {b});
+  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
+  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
+  CHECK(state_without_wall(a) == state_without_wall(b));
+  // The config differs only in its thread count.
+  CHECK(read_file(a + "/summary.json").find("\"finished\"") != std::string::npos);
+}
+
+TEST_CASE("a stopped and resumed run ends bit-identical to an uninterrupted one") {
+  DqnConfig c = tiny_config();
+  const std::string full = tmpdir("full"), cut = tmpdir("cut");
+  const TrainResult whole = train_dqn(c, 5, {full});
+  TrainOptions stop{cut};
+  stop.stop_at_steps = 2500;  // mid-interval: accumulators and buffer are saved half-way
+  const TrainResult first = train_dqn(c, 5, stop);
+  CHECK(first.status == "interrupted");
+  CHECK(!std::filesystem::exists(cut + "/summary.json"));
+  TrainOptions again{cut};
+  again.resume = true;
+  const TrainResult rest = train_dqn(c, 5, again);
+  CHECK(rest.status == "finished");
+  CHECK(rest.final_eval_return == whole.final_eval_return);
+  CHECK(metrics_without_wall(full) == metrics_without_wall(cut));
+  CHECK(state_without_wall(full) == state_without_wall(cut));
+}
+
+TEST_CASE("resume refuses a missing checkpoint and a checkpoint of another config") {
+  DqnConfig c = tiny_config();
+  const std::string dir = tmpdir("other");
+  TrainOptions resume{dir};
+  resume.resume = true;
+  CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume), doctest::Contains("no checkpoint"),
+                       std::invalid_argument);
+  TrainOptions stop{dir};
+  stop.stop_at_steps = 1500;
+  train_dqn(c, 0, stop);
+  c.lr = 1e-3;
+  CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume), doctest::Contains("different config"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("a diverging loss stops the run naming the step and keeps the last good checkpoint") {
+  DqnConfig c = tiny_config();
+  c.lr = 1e30;
+  const std::string dir = tmpdir("nan");
+  CHECK_THROWS_WITH_AS(train_dqn(c, 0, {dir}), doctest::Contains("at env step"),
+                       std::invalid_argument);
+  // Whatever checkpoint exists was written before the divergence and holds finite weights.
+  if (std::filesystem::exists(dir + "/checkpoint/state.ckpt")) {
+    const auto ck = nn::Checkpoint::load(dir + "/checkpoint/state.ckpt");
+    for (const auto& name : ck.names("online/")) {
+      const Tensor& w = std::get<Tensor>(ck.entry(name));
+      CHECK(w.array().isFinite().all());
+    }
+  }
+}
