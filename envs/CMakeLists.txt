@@ -7,7 +7,10 @@ add_library(orthorl_envs
   trace.cpp
   classic/cartpole.cpp
   classic/acrobot.cpp
-  minatar/minatar_env.cpp)
+  minatar/minatar_env.cpp
+  minatar/breakout.cpp
+  minatar/freeway.cpp
+  minatar/asterix.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor)
 # Classic control must match Gymnasium bit for bit: no FMA contraction.

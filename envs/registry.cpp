@@ -29,6 +29,9 @@ EnvPtr classic(const MinAtarOptions&) {
 constexpr Registration kRegistry[] = {
     {"CartPole-v1", Family::kClassicControl, classic<CartPole>},
     {"Acrobot-v1", Family::kClassicControl, classic<Acrobot>},
+    {"Breakout-MinAtar", Family::kMinAtar, make_breakout},
+    {"Freeway-MinAtar", Family::kMinAtar, make_freeway},
+    {"Asterix-MinAtar", Family::kMinAtar, make_asterix},
 };
 
 constexpr const char* kOptionKeys =
