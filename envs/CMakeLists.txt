@@ -10,7 +10,9 @@ add_library(orthorl_envs
   minatar/minatar_env.cpp
   minatar/breakout.cpp
   minatar/freeway.cpp
-  minatar/asterix.cpp)
+  minatar/asterix.cpp
+  minatar/space_invaders.cpp
+  minatar/seaquest.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor)
 # Classic control must match Gymnasium bit for bit: no FMA contraction.

@@ -30,8 +30,10 @@ constexpr Registration kRegistry[] = {
     {"CartPole-v1", Family::kClassicControl, classic<CartPole>},
     {"Acrobot-v1", Family::kClassicControl, classic<Acrobot>},
     {"Breakout-MinAtar", Family::kMinAtar, make_breakout},
+    {"SpaceInvaders-MinAtar", Family::kMinAtar, make_space_invaders},
     {"Freeway-MinAtar", Family::kMinAtar, make_freeway},
     {"Asterix-MinAtar", Family::kMinAtar, make_asterix},
+    {"Seaquest-MinAtar", Family::kMinAtar, make_seaquest},
 };
 
 constexpr const char* kOptionKeys =
