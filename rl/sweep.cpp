@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -132,12 +133,18 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe) {
   install_stop_handlers();
   SweepReport rep;
   rep.total = int(runs.size());
+  // Seed-major order: every (env, variant) cell gets seed 0 before any gets seed 1, so that a
+  // sweep stopped early still covers the whole grid.
+  std::vector<const SweepRun*> order;
+  for (const auto& r : runs) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const SweepRun* a, const SweepRun* b) { return a->seed < b->seed; });
   std::map<pid_t, const SweepRun*> running;
   size_t next = 0;
   // Keep `jobs` children running; reap in completion order.
-  while (next < runs.size() || !running.empty()) {
-    while (!stop_requested() && next < runs.size() && int(running.size()) < jobs) {
-      const SweepRun& r = runs[next++];
+  while (next < order.size() || !running.empty()) {
+    while (!stop_requested() && next < order.size() && int(running.size()) < jobs) {
+      const SweepRun& r = *order[next++];
       if (finished(r)) {
         ++rep.skipped;
         continue;

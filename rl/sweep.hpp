@@ -1,7 +1,7 @@
 // Sweeps: the grid (env x variant x seed) of one algorithm's runs, run on a local process pool
 // or emitted as a Slurm job array, into one sweep directory (rl/run_layout.hpp).
 //
-// Each run is a child process `orthorl train ...` with OMP_NUM_THREADS=1, its output in
+// Runs start in seed-major order (the whole grid at seed 0 first). Each run is a child process `orthorl train ...` with OMP_NUM_THREADS=1, its output in
 // <run>/log.txt. A finished run (summary.json present) is skipped; an interrupted one (a
 // checkpoint but no summary) is resumed with --resume; so a killed sweep, rerun, finishes the
 // rest and loses nothing. A sweep directory made with another grid or config is refused.
