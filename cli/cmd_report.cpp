@@ -1,0 +1,94 @@
+// orthorl report: the table, k_min per env and the plots of a sweep directory.
+// The work lives in rl/report.cpp; this file parses, prints and runs tools/plot_report.py.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "rl/report.hpp"
+
+extern char** environ;
+
+namespace orthorl::cli {
+
+namespace {
+
+struct ReportArgs {
+  std::string sweep;
+  int resamples = rl::kDefaultResamples;
+  int curve_resamples = rl::kDefaultCurveResamples;
+  bool no_plots = false;
+};
+
+// python3 tools/plot_report.py SWEEP_DIR from this source tree; no python3 or matplotlib is a
+// warning on stderr, never a failure of the report.
+void run_plots(const std::string& sweep) {
+  const std::string script = std::string(ORTHORL_SOURCE_DIR) + "/tools/plot_report.py";
+  if (!std::filesystem::exists(script)) {
+    std::fprintf(stderr, "orthorl report: warning: %s not found; no plots\n", script.c_str());
+    return;
+  }
+  std::vector<std::string> args = {"python3", script, sweep};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = ::posix_spawnp(&pid, "python3", nullptr, nullptr, argv.data(), environ);
+  if (rc != 0) {
+    std::fprintf(stderr,
+                 "orthorl report: warning: cannot run python3 (%s); no plots (install "
+                 "python3 and python3-matplotlib)\n",
+                 std::strerror(rc));
+    return;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    std::fprintf(stderr,
+                 "orthorl report: warning: %s failed (status %d); no plots (it needs "
+                 "python3-matplotlib)\n",
+                 script.c_str(), WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+}
+
+// The report with every option: the command's callback and report_sweep.
+void run_report(const std::string& sweep, int resamples, int curve_resamples, bool plots) {
+  rl::ReportOptions options;
+  options.bootstrap.resamples = resamples;
+  options.curve_resamples = curve_resamples;
+  const rl::Report report = rl::write_report(sweep, options);
+  std::fputs(rl::format_report(report).c_str(), stdout);
+  std::printf("wrote %s/report.json, scores_rliable.json, report.md\n", sweep.c_str());
+  std::fflush(stdout);
+  if (plots) run_plots(sweep);
+}
+
+}  // namespace
+
+void report_sweep(const std::string& sweep, int resamples, bool plots) {
+  run_report(sweep, resamples, rl::kDefaultCurveResamples, plots);
+}
+
+void add_report_command(CLI::App& app) {
+  auto a = std::make_shared<ReportArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "report", "Table (IQM with 95% stratified-bootstrap CIs), k_min and plots of a sweep");
+  sub->add_option("SWEEP_DIR", a->sweep, "Sweep directory (written by `orthorl sweep`)")
+      ->required();
+  sub->add_option("--resamples", a->resamples, "Bootstrap resamples per table interval")
+      ->capture_default_str();
+  sub->add_option("--curve-resamples", a->curve_resamples,
+                  "Bootstrap resamples per learning-curve point")
+      ->capture_default_str();
+  sub->add_flag("--no-plots", a->no_plots, "Skip tools/plot_report.py (PNG plots)");
+  sub->callback([a] { run_report(a->sweep, a->resamples, a->curve_resamples, !a->no_plots); });
+}
+
+}  // namespace orthorl::cli

@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""Plots of a sweep's report: python3 tools/plot_report.py SWEEP_DIR.
+
+Reads SWEEP_DIR/report.json (written by `orthorl report`, layout in rl/report.hpp) and writes
+into SWEEP_DIR, one panel per env:
+  learning_curves.png   IQM eval return over env steps, 95% CI bands, one line per variant
+  final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band
+  effective_rank.png    IQM normalised effective rank over env steps, 95% CI bands
+Needs matplotlib (Debian: python3-matplotlib). When the python3 on PATH lacks it (a pyenv or a
+virtualenv in front of Debian's), the script re-runs itself under /usr/bin/python3 if that one
+differs. Exit status 3 when no matplotlib is found.
+"""
+import json
+import os
+import sys
+
+DEBIAN_PYTHON = "/usr/bin/python3"
+REEXEC_FLAG = "ORTHORL_PLOT_REEXEC"
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError:
+    # Try Debian's interpreter once before giving up.
+    here = os.path.realpath(sys.executable)
+    if (os.path.exists(DEBIAN_PYTHON) and os.path.realpath(DEBIAN_PYTHON) != here
+            and not os.environ.get(REEXEC_FLAG)):
+        os.environ[REEXEC_FLAG] = "1"
+        os.execv(DEBIAN_PYTHON, [DEBIAN_PYTHON, os.path.abspath(__file__)] + sys.argv[1:])
+    sys.stderr.write("plot_report.py: matplotlib and numpy are not installed for %s "
+                     "(Debian: apt-get install python3-matplotlib)\n" % sys.executable)
+    sys.exit(3)
+
+DPI = 100
+PANEL = (5.0, 3.6)  # inches per env panel
+
+
+def values(xs):
+    """JSON numbers with null as NaN."""
+    return np.array([np.nan if x is None else x for x in xs], dtype=float)
+
+
+def label(c):
+    return "none (baseline)" if c["projection"] == "none" else c["variant"]
+
+
+def styles(curves):
+    """Baseline black; fixed variants along a colour map by k; other projections dashed."""
+    ks = sorted({c["k"] for c in curves if c["k"] is not None})
+    cmap = plt.get_cmap("viridis")
+    out = {}
+    for c in curves:
+        if c["projection"] == "none":
+            out[c["variant"]] = dict(color="black", linestyle="-", linewidth=2.0)
+            continue
+        shade = ks.index(c["k"]) / max(1, len(ks) - 1)
+        dashed = c["projection"] != "fixed"
+        out[c["variant"]] = dict(color=cmap(0.9 * shade), linestyle="--" if dashed else "-",
+                                 linewidth=1.5)
+    return out
+
+
+def panels(n):
+    fig, axes = plt.subplots(1, n, figsize=(PANEL[0] * n, PANEL[1]), squeeze=False)
+    return fig, axes[0]
+
+
+def plot_curves(report, key, ylabel, path, ylim=None):
+    envs = report["envs"]
+    fig, axes = panels(len(envs))
+    for ax, env in zip(axes, envs):
+        curves = [c for c in report["curves"] if c["env"] == env]
+        style = styles(curves)
+        for c in curves:
+            x = values(c["env_steps"])
+            y = c[key]
+            mid, lo, hi = values(y["iqm"]), values(y["ci_low"]), values(y["ci_high"])
+            s = style[c["variant"]]
+            ax.plot(x, mid, label="%s (n=%d)" % (label(c), c["n_seeds"]), **s)
+            ax.fill_between(x, lo, hi, color=s["color"], alpha=0.15, linewidth=0)
+        ax.set_title(env)
+        ax.set_xlabel("env steps")
+        ax.set_ylabel(ylabel)
+        if ylim:
+            ax.set_ylim(*ylim)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+def plot_final_vs_k(report, path):
+    envs = report["envs"]
+    fig, axes = panels(len(envs))
+    for ax, env in zip(axes, envs):
+        rows = [r for r in report["table"] if r["env"] == env]
+        base = [r for r in rows if r["projection"] == "none"]
+        if base:
+            b = base[0]
+            ax.axhline(b["iqm"], color="black", linewidth=1.5, label="none (baseline)")
+            ax.axhspan(b["ci_low"], b["ci_high"], color="black", alpha=0.12, linewidth=0)
+        ks = sorted({r["k"] for r in rows if r["k"] is not None})
+        for projection in sorted({r["projection"] for r in rows} - {"none"}):
+            pr = sorted((r for r in rows if r["projection"] == projection), key=lambda r: r["k"])
+            k = np.array([r["k"] for r in pr], dtype=float)
+            mid = np.array([r["iqm"] for r in pr])
+            err = np.array([[r["iqm"] - r["ci_low"] for r in pr],
+                            [r["ci_high"] - r["iqm"] for r in pr]])
+            ax.errorbar(k, mid, yerr=err, marker="o", capsize=3, label=projection)
+        k_min = report["k_min"].get(env, {}).get("k_min")
+        if k_min is not None:
+            ax.axvline(k_min, color="grey", linestyle=":", label="k_min = %d" % k_min)
+        if ks:
+            ax.set_xscale("log", base=2)
+            ax.set_xticks(ks)
+            ax.set_xticklabels([str(k) for k in ks])
+        ax.set_title(env)
+        ax.set_xlabel("bottleneck dimension k")
+        ax.set_ylabel("final IQM eval return")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) != 2:
+        sys.stderr.write("usage: plot_report.py SWEEP_DIR\n")
+        return 2
+    sweep = argv[1]
+    report_path = os.path.join(sweep, "report.json")
+    if not os.path.exists(report_path):
+        sys.stderr.write("plot_report.py: %s is missing: run `orthorl report %s` first\n"
+                         % (report_path, sweep))
+        return 2
+    with open(report_path) as f:
+        report = json.load(f)
+    written = []
+    for name, draw in [
+        ("learning_curves.png",
+         lambda p: plot_curves(report, "eval_return", "IQM eval return", p)),
+        ("final_iqm_vs_k.png", lambda p: plot_final_vs_k(report, p)),
+        ("effective_rank.png",
+         lambda p: plot_curves(report, "normalized_effective_rank",
+                               "IQM normalised effective rank", p, ylim=(0, 1.05))),
+    ]:
+        # Draw into a temporary file, then rename: never a torn PNG.
+        path = os.path.join(sweep, name)
+        tmp = path + ".tmp.%d.png" % os.getpid()
+        draw(tmp)
+        os.replace(tmp, path)
+        written.append(path)
+    for p in written:
+        print("wrote %s (%d KB)" % (p, (os.path.getsize(p) + 1023) // 1024))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
