@@ -3,7 +3,8 @@ add_executable(orthorl
   cmd_env.cpp
   cmd_train.cpp
   cmd_sweep.cpp
-  cmd_report.cpp)
+  cmd_report.cpp
+  cmd_demo.cpp)
 target_include_directories(orthorl PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(orthorl PRIVATE orthorl::rl orthorl::envs CLI11::CLI11 nlohmann_json::nlohmann_json)
 # tools/ (plot_report.py) is found relative to the source tree.

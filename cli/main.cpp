@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   orthorl::cli::add_train_command(app);
   orthorl::cli::add_sweep_command(app);
   orthorl::cli::add_report_command(app);
+  orthorl::cli::add_demo_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
