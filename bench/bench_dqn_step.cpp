@@ -1,0 +1,151 @@
+// One full DQN-shaped update step (bench/dqn_step.hpp) in microseconds for several bottlenecks,
+// its GEMM FLOP count (formula in dqn_step_flops), and its FLOP floor at this CPU's measured
+// single-core fp32 peak (the FMA loop of bench/fma_peak.hpp, run in the same program).
+// Beside each step: the same GEMMs alone on plain Eigen matrices, so that the distance from the
+// floor splits into GEMM efficiency and everything else (elementwise ops, tape, Adam).
+// N = batch, O = observation width, H = hidden width, k = bottleneck, A = actions.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "bench/dqn_step.hpp"
+#include "bench/fma_peak.hpp"
+#include "bench/median_reporter.hpp"
+
+namespace {
+
+using orthorl::bench::DqnStep;
+using orthorl::nn::ProjectionMode;
+using Matrix = orthorl::MatrixRM<float>;
+
+struct Variant {
+  int k;
+  ProjectionMode mode;
+};
+
+constexpr std::array<Variant, 5> kVariants{{{1, ProjectionMode::kFixed},
+                                            {2, ProjectionMode::kFixed},
+                                            {4, ProjectionMode::kFixed},
+                                            {8, ProjectionMode::kFixed},
+                                            {orthorl::bench::kDqnHidden, ProjectionMode::kNone}}};
+constexpr double kFloorTarget = 1.5;
+
+std::string variant_name(const Variant& v) {
+  return "BM_DqnStep_" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k);
+}
+std::string gemms_name(const Variant& v) {
+  return "BM_DqnGemms_eigen/" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k);
+}
+
+void add_flop_counter(benchmark::State& state, const Variant& v) {
+  state.SetItemsProcessed(int64_t(state.iterations()) * orthorl::bench::kDqnBatch);
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      double(state.iterations()) * orthorl::bench::dqn_step_flops(v.k, v.mode) * 1e-9,
+      benchmark::Counter::kIsRate);
+}
+
+// One iteration is one update on the same minibatch (the replay sampling is not timed).
+void bm_dqn_step(benchmark::State& state, Variant v) {
+  DqnStep step(v.k, v.mode, 1);
+  orthorl::Rng rng(2, orthorl::Rng::kStreamAgent);
+  const orthorl::bench::DqnBatch batch = orthorl::bench::random_dqn_batch(rng);
+  for (int i = 0; i < 2; ++i) step.update(batch);  // warm-up: the tape reaches its size
+  for (auto _ : state) {
+    float loss = step.update(batch);
+    benchmark::DoNotOptimize(loss);
+  }
+  add_flop_counter(state, v);
+}
+
+Matrix uniform_matrix(int rows, int cols, orthorl::Rng& rng) {
+  Matrix m(rows, cols);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) m(i, j) = float(rng.uniform(-0.1, 0.1));
+  return m;
+}
+
+// Exactly the GEMMs that dqn_step_flops counts, nothing else: two forwards (target, online),
+// then the backward products (dW1 only; dW2, dX2; dZ when B exists; dW_head, dX_head).
+void bm_dqn_gemms(benchmark::State& state, Variant v) {
+  constexpr int n = orthorl::bench::kDqnBatch, o = orthorl::bench::kDqnObs;
+  constexpr int h = orthorl::bench::kDqnHidden, a = orthorl::bench::kDqnActions;
+  const bool projected = v.mode != ProjectionMode::kNone;
+  const int k = v.k;
+  orthorl::Rng rng(3);
+  const Matrix obs = uniform_matrix(n, o, rng), w1 = uniform_matrix(o, h, rng);
+  const Matrix w2 = uniform_matrix(h, h, rng), b = uniform_matrix(h, k, rng);
+  const Matrix wh = uniform_matrix(k, a, rng), dq = uniform_matrix(n, a, rng);
+  Matrix z1(n, h), z2(n, h), hk(n, k), q(n, a);  // activations
+  Matrix dwh = Matrix::Zero(k, a), dhk = Matrix::Zero(n, k), dz2 = Matrix::Zero(n, h);
+  Matrix dw2 = Matrix::Zero(h, h), dz1 = Matrix::Zero(n, h), dw1 = Matrix::Zero(o, h);
+  for (auto _ : state) {
+    // Forward of the target and of the online network.
+    for (int net = 0; net < 2; ++net) {
+      z1.noalias() = obs * w1;
+      z2.noalias() = z1 * w2;
+      if (projected) hk.noalias() = z2 * b;
+      q.noalias() = (projected ? hk : z2) * wh;
+    }
+    // Backward through the online network.
+    dwh.noalias() += (projected ? hk : z2).transpose() * dq;
+    if (projected) {
+      dhk.noalias() += dq * wh.transpose();
+      dz2.noalias() += dhk * b.transpose();
+    } else {
+      dz2.noalias() += dq * wh.transpose();
+    }
+    dw2.noalias() += z1.transpose() * dz2;
+    dz1.noalias() += dz2 * w2.transpose();
+    dw1.noalias() += obs.transpose() * dz1;
+    benchmark::DoNotOptimize(dw1.data());
+    benchmark::ClobberMemory();
+  }
+  add_flop_counter(state, v);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The peak first, then every variant with its GEMMs alone.
+  benchmark::RegisterBenchmark(orthorl::bench::kFmaPeakName, orthorl::bench::bm_fma_peak)
+      ->Unit(benchmark::kMicrosecond);
+  for (const Variant& v : kVariants) {
+    benchmark::RegisterBenchmark(variant_name(v).c_str(), bm_dqn_step, v)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(gemms_name(v).c_str(), bm_dqn_gemms, v)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  orthorl::bench::MedianReporter reporter(argc, argv);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+
+  // Summary from the medians of this run: time, FLOPs, floor at peak, ratios to the floor.
+  std::FILE* out = reporter.summary_stream();
+  const double peak =
+      orthorl::bench::kFmaFlopsPerCall / reporter.seconds(orthorl::bench::kFmaPeakName);
+  std::fprintf(out, "\nsingle-core fp32 peak (%s): %.1f GFLOP/s\n", orthorl::bench::kFmaPeakName,
+               peak * 1e-9);
+  std::fprintf(out,
+               "GEMM FLOPs = 2 fwd + bwd, fwd = 2N(OH + HH + [Hk] + kA), "
+               "bwd = 2N(OH + 2HH + [Hk] + 2kA), N=%d O=%d H=%d A=%d\n",
+               orthorl::bench::kDqnBatch, orthorl::bench::kDqnObs, orthorl::bench::kDqnHidden,
+               orthorl::bench::kDqnActions);
+  std::fprintf(out, "%-12s %8s %8s %8s %9s %8s %9s %8s\n", "variant", "step us", "MFLOP", "GFLOP/s",
+               "floor us", "x floor", "GEMMs us", "x floor");
+  for (const Variant& v : kVariants) {
+    const double sec = reporter.seconds(variant_name(v)), gemms = reporter.seconds(gemms_name(v));
+    if (std::isnan(sec)) continue;  // filtered out
+    const double flops = orthorl::bench::dqn_step_flops(v.k, v.mode);
+    const double floor = flops / peak;
+    std::fprintf(out, "%-12s %8.1f %8.3f %8.1f %9.1f %7.2fx %9.1f %7.2fx  %s\n",
+                 variant_name(v).substr(std::string("BM_DqnStep_").size()).c_str(), sec * 1e6,
+                 flops * 1e-6, flops / sec * 1e-9, floor * 1e6, sec / floor, gemms * 1e6,
+                 gemms / floor, sec / floor <= kFloorTarget ? "within 1.5x" : "NOT within 1.5x");
+  }
+  return 0;
+}
