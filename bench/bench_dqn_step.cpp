@@ -118,9 +118,10 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(gemms_name(v).c_str(), bm_dqn_gemms, v)
         ->Unit(benchmark::kMicrosecond);
   }
+  // The reporter reads --benchmark_format before Initialize consumes it.
+  orthorl::bench::MedianReporter reporter(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  orthorl::bench::MedianReporter reporter(argc, argv);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
 

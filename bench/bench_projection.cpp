@@ -92,9 +92,10 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(projection_name(d, k).c_str(), bm_projection, d, k)
           ->Unit(benchmark::kMicrosecond);
   }
+  // The reporter reads --benchmark_format before Initialize consumes it.
+  orthorl::bench::MedianReporter reporter(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  orthorl::bench::MedianReporter reporter(argc, argv);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
 

@@ -61,9 +61,10 @@ BENCHMARK(BM_TapeAddChain_forward_backward);
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The reporter reads --benchmark_format before Initialize consumes it.
+  orthorl::bench::MedianReporter reporter(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  orthorl::bench::MedianReporter reporter(argc, argv);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
 

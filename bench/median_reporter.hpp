@@ -18,7 +18,8 @@ namespace orthorl::bench {
 
 class MedianReporter : public benchmark::BenchmarkReporter {
  public:
-  // JSON output when the command line asks for it, the console table otherwise.
+  // JSON output when the command line asks for it, the console table otherwise; construct it
+  // before benchmark::Initialize, which removes the flags it recognises from argv.
   MedianReporter(int argc, char** argv) {
     bool json = false;
     for (int i = 1; i < argc; ++i) json |= std::string_view(argv[i]) == "--benchmark_format=json";
