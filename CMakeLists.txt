@@ -27,7 +27,10 @@ target_compile_options(orthorl_options INTERFACE -Wall -Wextra -Wpedantic
   # GCC 12 false positives: inside its own AVX-512 intrinsics as Eigen inlines them, and on
   # std::string concatenation at -O3 (GCC bugs 105562 and 105329).
   -Wno-maybe-uninitialized -Wno-restrict)
+# Eigen's GEMM takes its blocking workspace from the heap above this size (default 128 KB), which
+# costs a malloc, a free and page faults per product at widths >= 160: keep it on the stack.
 target_compile_definitions(orthorl_options INTERFACE EIGEN_DONT_PARALLELIZE
+  EIGEN_STACK_ALLOCATION_LIMIT=1048576
   ORTHORL_NATIVE=$<BOOL:${ORTHORL_NATIVE}>)
 if(ORTHORL_NATIVE)
   target_compile_options(orthorl_options INTERFACE -march=native)

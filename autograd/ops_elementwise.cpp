@@ -172,11 +172,18 @@ Var select(Tape<T>& t, Var a, Var b, const char* op) {
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const auto xa = t.value({n.in[0]}).array();
     const auto za = t.value({n.in[1]}).array();
-    const Eigen::Array<bool, Eigen::Dynamic, 1> pick_a = kMax ? (xa >= za).eval() : (xa <= za).eval();
-    if (t.requires_grad({n.in[0]}))
-      t.grad({n.in[0]}).array() += pick_a.select(n.grad.array(), T(0));
-    if (t.requires_grad({n.in[1]}))
-      t.grad({n.in[1]}).array() += pick_a.select(T(0), n.grad.array());
+    // The gradient goes to a where a is selected (a on ties), to b elsewhere; no temporaries.
+    auto route = [&](const auto& pick_a) {
+      if (t.requires_grad({n.in[0]}))
+        t.grad({n.in[0]}).array() += pick_a.select(n.grad.array(), T(0));
+      if (t.requires_grad({n.in[1]}))
+        t.grad({n.in[1]}).array() += pick_a.select(T(0), n.grad.array());
+    };
+    if constexpr (kMax) {
+      route(xa >= za);
+    } else {
+      route(xa <= za);
+    }
   };
   return Var{t.size() - 1};
 }

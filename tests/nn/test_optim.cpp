@@ -9,7 +9,7 @@ using namespace orthorl::nn;
 namespace {
 // Reference Adam and RAdam in float64, written from the update equations (PyTorch's docs).
 struct RefAdam {
-  double lr, b1 = 0.9, b2 = 0.999, eps = 1e-8;
+  double lr = 0, b1 = 0.9, b2 = 0.999, eps = 1e-8;
   bool radam = false;
   std::vector<double> m, v;
   int t = 0;
@@ -47,7 +47,8 @@ TEST_CASE("Adam and RAdam match an independent float64 computation over several 
     std::vector<double> w(5);
     for (int i = 0; i < 5; ++i) w[i] = p.value[i] = rng.normal();
     AdamT<double> opt({&p}, AdamConfig{0.01, 0.9, 0.999, 1e-8, radam});
-    RefAdam ref{0.01};
+    RefAdam ref;
+    ref.lr = 0.01;
     ref.radam = radam;
     for (int step = 0; step < 10; ++step) {
       std::vector<double> g(5);
