@@ -14,6 +14,7 @@ struct UsageError : std::invalid_argument {
 };
 
 void add_env_command(CLI::App& app);     // cmd_env.cpp
+void add_theory_command(CLI::App& app);  // cmd_theory.cpp
 void add_train_command(CLI::App& app);   // cmd_train.cpp
 void add_sweep_command(CLI::App& app);   // cmd_sweep.cpp
 void add_report_command(CLI::App& app);  // cmd_report.cpp

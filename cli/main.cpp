@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   CLI::App app{"orthorl: deep RL with low-dimensional orthogonal bottlenecks"};
   app.require_subcommand(1);
   orthorl::cli::add_env_command(app);
+  orthorl::cli::add_theory_command(app);
   orthorl::cli::add_train_command(app);
   orthorl::cli::add_sweep_command(app);
   orthorl::cli::add_report_command(app);
