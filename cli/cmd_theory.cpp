@@ -71,9 +71,8 @@ void run_theory(const TheoryArgs& a) {
     std::printf("%s\n", doc.dump(1).c_str());
   }
   std::fprintf(a.json ? stderr : stdout, "%d passed, %d failed\n", passed, failed);
-  if (failed > 0)
-    throw std::runtime_error("theory: " + std::to_string(failed) + " of " +
-                             std::to_string(passed + failed) + " checks failed");
+  // The outcome is printed: exit status 1 without a further message.
+  if (failed > 0) throw CLI::RuntimeError(1);
 }
 
 }  // namespace
