@@ -2,12 +2,12 @@
 // Compiled with -ffp-contract=off: every expression below keeps Gymnasium's operation order.
 #include "envs/classic/cartpole.hpp"
 
-#include "envs/classic/classic_snapshot.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+
+#include "envs/classic/classic_snapshot.hpp"
 
 namespace orthorl::envs {
 
@@ -26,11 +26,23 @@ constexpr double kXThreshold = 2.4;
 constexpr double kResetBound = 0.05;
 constexpr const char* kStateNames[4] = {"x", "x_dot", "theta", "theta_dot"};
 
-// Observation buffers are checked before anything changes.
+// Observation buffers are checked before anything changes; the throw stays off the hot path.
+[[noreturn, gnu::cold]] void throw_obs_size(size_t n) {
+  throw std::invalid_argument("CartPole-v1: observation buffer has " + std::to_string(n) +
+                              " elements, expected 4");
+}
 void check_obs_size(std::span<float> obs) {
-  if (obs.size() != 4)
-    throw std::invalid_argument("CartPole-v1: observation buffer has " +
-                                std::to_string(obs.size()) + " elements, expected 4");
+  if (obs.size() != 4) [[unlikely]]
+    throw_obs_size(obs.size());
+}
+
+// A state that overflowed is refused, naming the first non-finite variable.
+[[noreturn, gnu::cold]] void throw_diverged(const std::array<double, 4>& s) {
+  int i = 0;
+  while (i < 3 && std::isfinite(s[i])) ++i;
+  throw std::invalid_argument("CartPole-v1: the state diverged: " + std::string(kStateNames[i]) +
+                              " = " + std::to_string(s[i]) +
+                              " after one Euler step; set a state of moderate magnitude");
 }
 }  // namespace
 
@@ -78,11 +90,9 @@ StepResult CartPole::step(int action, std::span<float> obs) {
   const std::array<double, 4> ns = {x, x_dot, theta, theta_dot};
 
   // A state set far outside the dynamics' range can overflow: refuse rather than go NaN.
-  for (int i = 0; i < 4; ++i)
-    if (!std::isfinite(ns[i]))
-      throw std::invalid_argument(
-          "CartPole-v1: the state diverged: " + std::string(kStateNames[i]) + " = " +
-          std::to_string(ns[i]) + " after one Euler step; set a state of moderate magnitude");
+  if (!(std::isfinite(x) && std::isfinite(x_dot) && std::isfinite(theta) &&
+        std::isfinite(theta_dot))) [[unlikely]]
+    throw_diverged(ns);
   s_ = ns;
 
   // Strict thresholds on the float64 state; +1 on every step, the terminating one included.

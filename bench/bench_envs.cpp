@@ -1,0 +1,81 @@
+// Environment throughput. BM_Env_step/<id>: steps per second of each registered env on one
+// thread, the observation written every step, random actions drawn before the timed loop,
+// ended episodes reset without a seed. BM_VectorEnv_step/<id>/threads:T: env steps per second
+// of a VectorEnv of 64 copies on T OpenMP threads (wall-clock time; the speed-up is the ratio of
+// the threads:2 and threads:1 rates).
+#include <benchmark/benchmark.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "envs/registry.hpp"
+#include "envs/vector_env.hpp"
+#include "tensor/rng.hpp"
+
+namespace {
+using orthorl::Rng;
+namespace envs = orthorl::envs;
+
+constexpr int kActionRows = 1 << 12;  // pre-drawn actions, cycled through
+constexpr int kVectorCopies = 64;     // N of the vector env benchmark
+
+// count uniform random actions of an env with n actions.
+std::vector<int> draw_actions(int n, size_t count) {
+  Rng rng(0, Rng::kStreamAgent);
+  std::vector<int> a(count);
+  for (int& x : a) x = int(rng.integer(uint64_t(n)));
+  return a;
+}
+
+void BM_Env_step(benchmark::State& state, const std::string& id) {
+  // Set up: the env, its observation buffer and the actions.
+  const envs::EnvPtr env = envs::make(id);
+  std::vector<float> obs(env->observation_space().numel());
+  const std::vector<int> actions = draw_actions(env->action_space().n, kActionRows);
+  env->reset(0, obs);
+  size_t i = 0;
+  // Timed: one step per iteration, resetting ended episodes.
+  for (auto _ : state) {
+    const envs::StepResult r = env->step(actions[i++ & (kActionRows - 1)], obs);
+    if (r.done()) env->reset(std::nullopt, obs);
+    benchmark::DoNotOptimize(obs.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+
+void BM_VectorEnv_step(benchmark::State& state, const std::string& id, int threads) {
+  // Set up: 64 copies and a block of actions per step.
+  envs::VectorEnv v(
+      kVectorCopies, [&id] { return envs::make(id); }, threads);
+  const std::vector<int> actions =
+      draw_actions(v.action_space().n, size_t(kActionRows) * kVectorCopies);
+  v.reset(0);
+  size_t row = 0;
+  // Timed: one vector step (64 env steps with autoreset) per iteration.
+  for (auto _ : state) {
+    const size_t r = row++ & (kActionRows - 1);
+    v.step(std::span<const int>(actions).subspan(r * kVectorCopies, kVectorCopies));
+    benchmark::DoNotOptimize(v.obs().data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * kVectorCopies);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  // One benchmark per registered env, then the vector env at 1 and 2 threads.
+  for (const std::string& id : envs::registered_ids())
+    benchmark::RegisterBenchmark(("BM_Env_step/" + id).c_str(), BM_Env_step, id);
+  for (const std::string& id : envs::registered_ids())
+    for (int threads : {1, 2})
+      benchmark::RegisterBenchmark(
+          ("BM_VectorEnv_step/" + id + "/threads:" + std::to_string(threads)).c_str(),
+          BM_VectorEnv_step, id, threads)
+          ->UseRealTime();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
