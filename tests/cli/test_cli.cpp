@@ -15,12 +15,15 @@
 #include <thread>
 
 #include "nn/checkpoint.hpp"
+#include "../rl/run_compare.hpp"
 #include "tensor/atomic_file.hpp"
 
 extern char** environ;
 
 namespace fs = std::filesystem;
 using orthorl::read_file;
+using orthorl::testing::metrics_without_wall;
+using orthorl::testing::state_without_wall;
 
 namespace {
 
@@ -62,27 +65,6 @@ std::vector<std::string> train_args(const std::string& out, const std::string& s
           "--set", "learning_starts=1000", "--set", "buffer_size=3000", "--set", "batch_size=32",
           "--set", "epsilon_anneal_time=5000", "--set", "num_evals=20", "--set", "test_envs=8",
           "--set", "checkpoint_every_evals=1", "--out", out};
-}
-
-// metrics.csv without the wall-clock columns.
-std::string metrics_without_wall(const std::string& dir) {
-  std::stringstream in(read_file(dir + "/metrics.csv")), out;
-  for (std::string line; std::getline(in, line);) {
-    std::stringstream cells(line);
-    int c = 0;
-    for (std::string cell; std::getline(cells, cell, ','); ++c)
-      if (c != 1 && c != 2) out << cell << ',';
-    out << '\n';
-  }
-  return out.str();
-}
-
-std::string state_without_wall(const std::string& dir) {
-  const auto ck = orthorl::nn::Checkpoint::load(dir + "/checkpoint/state.ckpt");
-  orthorl::nn::Checkpoint rest;
-  for (const auto& name : ck.names())
-    if (name != "counters" && name != "writer") rest.put(name, ck.entry(name));
-  return rest.serialize();
 }
 
 bool wait_for(const std::function<bool()>& cond, double seconds) {

@@ -7,10 +7,13 @@
 #include "nn/checkpoint.hpp"
 #include "rl/dqn.hpp"
 #include "rl/run_layout.hpp"
+#include "run_compare.hpp"
 #include "tensor/atomic_file.hpp"
 
 using namespace orthorl;
 using namespace orthorl::rl;
+using orthorl::testing::metrics_without_wall;
+using orthorl::testing::state_without_wall;
 
 namespace {
 
@@ -89,28 +92,6 @@ DqnConfig tiny_config() {
   c.test_envs = 8;
   c.checkpoint_every_evals = 1;
   return c;
-}
-
-// metrics.csv without the wall-clock columns (wall_seconds, steps_per_second).
-std::string metrics_without_wall(const std::string& dir) {
-  std::stringstream in(read_file(dir + "/metrics.csv")), out;
-  for (std::string line; std::getline(in, line);) {
-    std::stringstream cells(line);
-    int c = 0;
-    for (std::string cell; std::getline(cells, cell, ','); ++c)
-      if (c != 1 && c != 2) out << cell << ',';
-    out << '\n';
-  }
-  return out.str();
-}
-
-// Every checkpoint entry but those holding wall-clock time (counters, writer), as bytes.
-std::string state_without_wall(const std::string& dir) {
-  const auto ck = nn::Checkpoint::load(dir + "/checkpoint/state.ckpt");
-  nn::Checkpoint rest;
-  for (const auto& name : ck.names())
-    if (name != "counters" && name != "writer") rest.put(name, ck.entry(name));
-  return rest.serialize();
 }
 
 }  // namespace
