@@ -31,6 +31,7 @@ MinAtarEnv::MinAtarEnv(std::string id, int channels, std::vector<int> minimal_ac
 }
 
 void MinAtarEnv::reset(std::optional<uint64_t> seed, std::span<float> obs) {
+  check_obs_buffer(obs);
   if (seed) rng_ = Rng(*seed);
   game_reset();
   t_ = 0;
@@ -45,6 +46,7 @@ StepResult MinAtarEnv::step(int action, std::span<float> obs) {
   if (!action_space_.contains(action))
     throw std::invalid_argument(id_ + ": action " + std::to_string(action) + " is outside " +
                                 action_space_.str());
+  check_obs_buffer(obs);  // before anything moves
   // Sticky actions: one uniform per step, repeat the last executed action below the threshold.
   int a = action_map_[action];
   if (rng_.uniform() < sticky_) a = last_action_;
@@ -61,10 +63,13 @@ StepResult MinAtarEnv::step(int action, std::span<float> obs) {
   return r;
 }
 
-void MinAtarEnv::observe(std::span<float> obs) const {
+void MinAtarEnv::check_obs_buffer(std::span<float> obs) const {
   if (int(obs.size()) != obs_space_.numel())
     throw std::invalid_argument(id_ + ": observation buffer has " + std::to_string(obs.size()) +
                                 " elements, expected " + std::to_string(obs_space_.numel()));
+}
+
+void MinAtarEnv::observe(std::span<float> obs) const {
   std::fill(obs.begin(), obs.end(), 0.0f);
   game_observe(obs);
 }

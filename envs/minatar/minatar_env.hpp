@@ -58,6 +58,7 @@ class MinAtarEnv : public Env {
   bool ramping_;
 
  private:
+  void check_obs_buffer(std::span<float> obs) const;
   void observe(std::span<float> obs) const;
 
   std::string id_;
