@@ -3,6 +3,8 @@
 // uniform-random policy's statistics against the reference implementation's.
 #include <doctest/doctest.h>
 
+#include "minatar_reference.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -60,18 +62,6 @@ struct Crafted {
   }
   orthorl::envs::StepResult step(int full_action) { return env.step(full_action, obs); }
 };
-
-// Mean and standard error of the mean (sample std, ddof 1).
-struct MeanSem {
-  double mean = 0, sem = 0;
-};
-MeanSem mean_sem(const std::vector<double>& v) {
-  double m = 0, ss = 0;
-  for (double x : v) m += x;
-  m /= double(v.size());
-  for (double x : v) ss += (x - m) * (x - m);
-  return {m, std::sqrt(ss / double(v.size() - 1)) / std::sqrt(double(v.size()))};
-}
 
 }  // namespace
 
@@ -387,33 +377,6 @@ TEST_CASE("Breakout's sticky actions repeat the last executed action, also acros
 }
 
 TEST_CASE("Breakout's random-policy return and length agree with MinAtar's within sampling error") {
-  std::ifstream in(ORTHORL_TEST_DATA "/minatar_random_policy_reference.json");
-  REQUIRE(in.good());
-  const nlohmann::json ref = nlohmann::json::parse(in).at("Breakout-MinAtar");
-  REQUIRE(ref.at("action_set") == "minimal");
   Breakout env{MinAtarOptions{}};  // minimal set, sticky 0.1, ramping on
-  Obs obs(400);
-  Rng policy(2024, Rng::kStreamAgent);
-  std::vector<double> returns, lengths;
-  env.reset(2024, obs);
-  for (int e = 0; e < ref.at("episodes").get<int>(); ++e) {
-    if (e > 0) env.reset(std::nullopt, obs);
-    double ret = 0;
-    int len = 0;
-    for (bool done = false; !done; ++len) {
-      const auto r = env.step(int(policy.integer(3)), obs);
-      ret += r.reward;
-      done = r.done();
-    }
-    returns.push_back(ret);
-    lengths.push_back(len);
-  }
-  // z-test on the difference of the means with both standard errors.
-  const MeanSem r = mean_sem(returns), l = mean_sem(lengths);
-  const double rs = ref.at("return_sem"), ls = ref.at("length_sem");
-  const double z_return = (r.mean - ref.at("return_mean").get<double>()) / std::hypot(r.sem, rs);
-  const double z_length = (l.mean - ref.at("length_mean").get<double>()) / std::hypot(l.sem, ls);
-  INFO("return " << r.mean << " +- " << r.sem << ", length " << l.mean << " +- " << l.sem);
-  CHECK(std::abs(z_return) < 4);
-  CHECK(std::abs(z_length) < 4);
+  orthorl::test::check_random_policy_against_minatar(env, "Breakout-MinAtar");
 }
