@@ -47,6 +47,8 @@ template <typename T> Var log_softmax(Tape<T>& t, Var x);    // y_ij = x_ij - lo
 // y = op(a) op(b), op(m) = m or m^T: (N,K) x (K,M) -> (N,M).
 template <typename T>
 Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a = false, bool transpose_b = false);
+// y = x w + b, or relu(x w + b): x (N,I), w (I,O), b (O) -> (N,O). Fused: one node, one pass.
+template <typename T> Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu = false);
 
 // ---- shape (ops_shape.cpp) ----
 template <typename T> Var reshape(Tape<T>& t, Var x, const Shape& s);  // same elements

@@ -1,6 +1,7 @@
 // Matrix product with optional transposes, on Eigen maps over the tensors' storage.
 // Shapes: op(a) (N, K), op(b) (K, M), y (N, M).
 #include "autograd/ops.hpp"
+#include "tensor/gemm.hpp"
 
 namespace orthorl::autograd {
 
@@ -21,39 +22,75 @@ Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a, bool transpose_b) {
   n.i[0] = transpose_a;
   n.i[1] = transpose_b;
   n.value.resize(Shape{n_rows, m_cols});
-  auto y = n.value.mat();
-  const auto xm = x.mat();
-  const auto wm = w.mat();
-  if (!transpose_a && !transpose_b) y.noalias() = xm * wm;
-  if (!transpose_a && transpose_b) y.noalias() = xm * wm.transpose();
-  if (transpose_a && !transpose_b) y.noalias() = xm.transpose() * wm;
-  if (transpose_a && transpose_b) y.noalias() = xm.transpose() * wm.transpose();
+  gemm<T>(x.mat(), transpose_a, w.mat(), transpose_b, n.value.mat(), false);
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const bool ta = n.i[0], tb = n.i[1];
-    const auto g = n.grad.mat();
-    const auto xm = t.value({n.in[0]}).mat();
-    const auto wm = t.value({n.in[1]}).mat();
+    const TensorT<T>& g = n.grad;
+    const TensorT<T>& xv = t.value({n.in[0]});
+    const TensorT<T>& wv = t.value({n.in[1]});
     // da: (dy op(b)^T) for plain a, its transpose (op(b) dy^T) for a^T.
     if (t.requires_grad({n.in[0]})) {
       auto da = t.grad({n.in[0]}).mat();
-      if (!ta && !tb) da.noalias() += g * wm.transpose();
-      if (!ta && tb) da.noalias() += g * wm;
-      if (ta && !tb) da.noalias() += wm * g.transpose();
-      if (ta && tb) da.noalias() += wm.transpose() * g.transpose();
+      if (!ta) gemm<T>(g.mat(), false, wv.mat(), !tb, da, true);
+      if (ta) gemm<T>(wv.mat(), tb, g.mat(), true, da, true);
     }
     // db: (op(a)^T dy) for plain b, its transpose (dy^T op(a)) for b^T.
     if (t.requires_grad({n.in[1]})) {
       auto db = t.grad({n.in[1]}).mat();
-      if (!ta && !tb) db.noalias() += xm.transpose() * g;
-      if (!ta && tb) db.noalias() += g.transpose() * xm;
-      if (ta && !tb) db.noalias() += xm * g;
-      if (ta && tb) db.noalias() += g.transpose() * xm.transpose();
+      if (!tb) gemm<T>(xv.mat(), !ta, g.mat(), false, db, true);
+      if (tb) gemm<T>(g.mat(), true, xv.mat(), ta, db, true);
     }
+  };
+  return Var{t.size() - 1};
+}
+
+// y = x w + b, or relu(x w + b): one node, the bias and the clamp applied while the product is
+// still in registers. The backward masks dy where relu clamped (dy', kept in n.scratch) while it
+// sums db += columns of dy', then dx += dy' w^T, dw += x^T dy'. Tests compare it with matmul,
+// add and relu composed.
+template <typename T>
+Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu) {
+  const TensorT<T>& xv = t.value(x);
+  const TensorT<T>& wv = t.value(w);
+  const TensorT<T>& bv = t.value(b);
+  ORTHORL_CHECK(xv.rank() == 2 && wv.rank() == 2 && xv.dim(1) == wv.dim(0) &&
+                    bv.numel() == wv.dim(1),
+                "linear: x " + xv.shape().str() + ", w " + wv.shape().str() + ", b " +
+                    bv.shape().str() + "; accepted: x (N,I), w (I,O), b (O)");
+  Node<T>& n = t.push(relu ? "linear_relu" : "linear", {x, w, b});
+  n.i[0] = relu;
+  n.value.resize(Shape{xv.dim(0), wv.dim(1)});
+  gemm<T>(xv.mat(), false, wv.mat(), false, n.value.mat(), false,
+          GemmEpilogue<T>{bv.data(), relu});
+  n.backward = [](Tape<T>& t, Node<T>& n) {
+    const int rows = n.value.rows(), cols = n.value.cols();
+    const bool relu = n.i[0];
+    const T* y = n.value.data();
+    const T* g = n.grad.data();
+    T* db = t.requires_grad({n.in[2]}) ? t.grad({n.in[2]}).data() : nullptr;
+    // One pass: dy' = dy where y > 0 (relu) or dy itself, and db += column sums of dy'.
+    if (relu) n.scratch.resize(n.value.shape());
+    T* gm = n.scratch.data();
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        const int64_t e = int64_t(r) * cols + c;
+        const T v = !relu || y[e] > T(0) ? g[e] : T(0);
+        if (relu) gm[e] = v;
+        if (db) db[c] += v;
+      }
+    if (relu) g = gm;
+    const Eigen::Map<const MatrixRM<T>> gmat(g, rows, cols);
+    if (t.requires_grad({n.in[0]}))
+      gemm<T>(gmat, false, t.value({n.in[1]}).mat(), true, t.grad({n.in[0]}).mat(), true);
+    if (t.requires_grad({n.in[1]}))
+      gemm<T>(t.value({n.in[0]}).mat(), true, gmat, false, t.grad({n.in[1]}).mat(), true);
   };
   return Var{t.size() - 1};
 }
 
 template Var matmul<float>(Tape<float>&, Var, Var, bool, bool);
 template Var matmul<double>(Tape<double>&, Var, Var, bool, bool);
+template Var linear<float>(Tape<float>&, Var, Var, Var, bool);
+template Var linear<double>(Tape<double>&, Var, Var, Var, bool);
 
 }  // namespace orthorl::autograd

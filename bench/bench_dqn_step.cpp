@@ -1,8 +1,9 @@
 // One full DQN-shaped update step (bench/dqn_step.hpp) in microseconds for several bottlenecks,
 // its GEMM FLOP count (formula in dqn_step_flops), and its FLOP floor at this CPU's measured
 // single-core fp32 peak (the FMA loop of bench/fma_peak.hpp, run in the same program).
-// Beside each step: the same GEMMs alone on plain Eigen matrices, so that the distance from the
-// floor splits into GEMM efficiency and everything else (elementwise ops, tape, Adam).
+// Beside each step: the same GEMMs alone through orthorl::gemm on plain matrices, so that the
+// distance from the floor splits into GEMM efficiency and everything else (elementwise ops,
+// tape, Adam).
 // N = batch, O = observation width, H = hidden width, k = bottleneck, A = actions.
 #include <benchmark/benchmark.h>
 
@@ -14,6 +15,7 @@
 #include "bench/dqn_step.hpp"
 #include "bench/fma_peak.hpp"
 #include "bench/median_reporter.hpp"
+#include "tensor/gemm.hpp"
 
 namespace {
 
@@ -37,7 +39,7 @@ std::string variant_name(const Variant& v) {
   return "BM_DqnStep_" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k);
 }
 std::string gemms_name(const Variant& v) {
-  return "BM_DqnGemms_eigen/" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k);
+  return "BM_DqnGemms/" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k);
 }
 
 void add_flop_counter(benchmark::State& state, const Variant& v) {
@@ -67,8 +69,9 @@ Matrix uniform_matrix(int rows, int cols, orthorl::Rng& rng) {
   return m;
 }
 
-// Exactly the GEMMs that dqn_step_flops counts, nothing else: two forwards (target, online),
-// then the backward products (dW1 only; dW2, dX2; dZ when B exists; dW_head, dX_head).
+// Exactly the GEMMs that dqn_step_flops counts, through orthorl::gemm as the step runs them,
+// nothing else: two forwards (target, online), then the backward products (dW1 only; dW2, dX2;
+// dZ when B exists; dW_head, dX_head).
 void bm_dqn_gemms(benchmark::State& state, Variant v) {
   constexpr int n = orthorl::bench::kDqnBatch, o = orthorl::bench::kDqnObs;
   constexpr int h = orthorl::bench::kDqnHidden, a = orthorl::bench::kDqnActions;
@@ -81,25 +84,32 @@ void bm_dqn_gemms(benchmark::State& state, Variant v) {
   Matrix z1(n, h), z2(n, h), hk(n, k), q(n, a);  // activations
   Matrix dwh = Matrix::Zero(k, a), dhk = Matrix::Zero(n, k), dz2 = Matrix::Zero(n, h);
   Matrix dw2 = Matrix::Zero(h, h), dz1 = Matrix::Zero(n, h), dw1 = Matrix::Zero(o, h);
+  // c (=|+=) op(x) op(y)
+  auto mm = [](const Matrix& x, bool tx, const Matrix& y, bool ty, Matrix& c, bool accumulate) {
+    using ConstMap = Eigen::Map<const Matrix>;
+    orthorl::gemm<float>(ConstMap(x.data(), x.rows(), x.cols()), tx,
+                         ConstMap(y.data(), y.rows(), y.cols()), ty,
+                         Eigen::Map<Matrix>(c.data(), c.rows(), c.cols()), accumulate);
+  };
   for (auto _ : state) {
     // Forward of the target and of the online network.
     for (int net = 0; net < 2; ++net) {
-      z1.noalias() = obs * w1;
-      z2.noalias() = z1 * w2;
-      if (projected) hk.noalias() = z2 * b;
-      q.noalias() = (projected ? hk : z2) * wh;
+      mm(obs, false, w1, false, z1, false);
+      mm(z1, false, w2, false, z2, false);
+      if (projected) mm(z2, false, b, false, hk, false);
+      mm(projected ? hk : z2, false, wh, false, q, false);
     }
     // Backward through the online network.
-    dwh.noalias() += (projected ? hk : z2).transpose() * dq;
+    mm(projected ? hk : z2, true, dq, false, dwh, true);
     if (projected) {
-      dhk.noalias() += dq * wh.transpose();
-      dz2.noalias() += dhk * b.transpose();
+      mm(dq, false, wh, true, dhk, true);
+      mm(dhk, false, b, true, dz2, true);
     } else {
-      dz2.noalias() += dq * wh.transpose();
+      mm(dq, false, wh, true, dz2, true);
     }
-    dw2.noalias() += z1.transpose() * dz2;
-    dz1.noalias() += dz2 * w2.transpose();
-    dw1.noalias() += obs.transpose() * dz1;
+    mm(z1, true, dz2, false, dw2, true);
+    mm(dz2, false, w2, true, dz1, true);
+    mm(obs, true, dz1, false, dw1, true);
     benchmark::DoNotOptimize(dw1.data());
     benchmark::ClobberMemory();
   }

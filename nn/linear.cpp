@@ -14,8 +14,10 @@ LinearT<T>::LinearT(int in, int out, Init init, Rng& rng, double gain)
 }
 
 template <typename T>
-Var LinearT<T>::forward(Tape<T>& t, Var x) {
-  return autograd::add(t, autograd::matmul(t, x, weight.use(t)), bias.use(t));
+Var LinearT<T>::forward(Tape<T>& t, Var x, bool relu) {
+  const Var w = weight.use(t);
+  const Var b = bias.use(t);
+  return autograd::linear(t, x, w, b, relu);
 }
 
 template struct LinearT<float>;

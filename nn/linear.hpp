@@ -1,4 +1,5 @@
-// Linear: y = x W + b.  Shapes: x (N, in), W (in, out), b (out), y (N, out).
+// Linear: y = x W + b, or relu(x W + b) fused into the same node (autograd::linear).
+// Shapes: x (N, in), W (in, out), b (out), y (N, out).
 #pragma once
 
 #include "nn/init.hpp"
@@ -14,7 +15,7 @@ struct LinearT {
   LinearT() = default;
   LinearT(int in, int out, Init init, Rng& rng, double gain = 1.0);
 
-  Var forward(Tape<T>& t, Var x);
+  Var forward(Tape<T>& t, Var x, bool relu = false);
   int in_features() const { return weight.value.dim(0); }
   int out_features() const { return weight.value.dim(1); }
 

@@ -15,8 +15,11 @@ MLPT<T>::MLPT(const std::vector<int>& sizes, Activation act, Init init, Rng& rng
 template <typename T>
 Var MLPT<T>::forward(Tape<T>& t, Var x) {
   for (size_t i = 0; i < layers.size(); ++i) {
-    x = layers[i].forward(t, x);
-    if (i + 1 < layers.size() || activate_output) x = activate(t, x, activation);
+    const bool activated = i + 1 < layers.size() || activate_output;
+    // ReLU runs inside the layer's node (one pass fewer each way); other activations follow it.
+    const bool fused = activated && activation == Activation::kReLU;
+    x = layers[i].forward(t, x, fused);
+    if (activated && !fused) x = activate(t, x, activation);
   }
   return x;
 }

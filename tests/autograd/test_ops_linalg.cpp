@@ -42,3 +42,58 @@ TEST_CASE("matmul with mismatched inner dimensions names the op and the shapes")
   CHECK_THROWS_WITH_AS(matmul(t, t.leaf(a), t.leaf(c)), doctest::Contains("rank 2"),
                        std::invalid_argument);
 }
+
+TEST_CASE("linear gradient matches finite differences, with and without relu") {
+  const int n = 4, i = 3, o = 5;
+  const auto x = random_tensor(Shape{n, i}, 31), w = random_tensor(Shape{i, o}, 32);
+  const auto b = random_tensor(Shape{o}, 33);
+  // relu's kink: every pre-activation of these inputs is far from 0 next to the difference step.
+  const MatrixRM<double> pre = (x.mat() * w.mat()).rowwise() + b.mat().row(0);
+  REQUIRE(pre.cwiseAbs().minCoeff() > 1e-3);
+  REQUIRE((pre.array() < 0).any());
+  check_gradient([](T64& t, const V& v) { return linear(t, v[0], v[1], v[2]); }, {x, w, b});
+  check_gradient([](T64& t, const V& v) { return linear(t, v[0], v[1], v[2], true); }, {x, w, b});
+}
+
+TEST_CASE("linear gives the bits of matmul, add and relu composed, in float32 on the kernel") {
+  // Shapes that take gemm's AVX-512 kernel with row and column edges.
+  const int n = 37, i = 45, o = 70;
+  Rng rng(5);
+  auto uniform = [&](const Shape& s) {
+    Tensor v(s);
+    for (int64_t e = 0; e < v.numel(); ++e) v[e] = float(rng.uniform(-1, 1));
+    return v;
+  };
+  const Tensor x = uniform(Shape{n, i}), w = uniform(Shape{i, o}), b = uniform(Shape{o});
+  const Tensor seed = uniform(Shape{n, o});
+  for (bool relu_on : {false, true}) {
+    CAPTURE(relu_on);
+    Tensor dx[2], dw[2], db[2], y[2];
+    for (int fused = 0; fused < 2; ++fused) {
+      dx[fused] = Tensor(x.shape());
+      dw[fused] = Tensor(w.shape());
+      db[fused] = Tensor(b.shape());
+      Tape<float> t;
+      Var xv = t.leaf(x, &dx[fused]), wv = t.leaf(w, &dw[fused]), bv = t.leaf(b, &db[fused]);
+      Var out = fused ? linear(t, xv, wv, bv, relu_on) : add(t, matmul(t, xv, wv), bv);
+      if (!fused && relu_on) out = relu(t, out);
+      t.backward(out, seed);
+      y[fused] = t.value(out);
+    }
+    auto same = [](const Tensor& a, const Tensor& c) {
+      return std::equal(a.data(), a.data() + a.numel(), c.data());
+    };
+    CHECK(same(y[0], y[1]));
+    CHECK(same(dx[0], dx[1]));
+    CHECK(same(dw[0], dw[1]));
+    CHECK(same(db[0], db[1]));
+  }
+}
+
+TEST_CASE("linear names its shapes when they do not chain") {
+  Tape<float> t;
+  Tensor x(Shape{3, 4}), w(Shape{4, 2}), b(Shape{3});
+  CHECK_THROWS_WITH_AS(linear(t, t.leaf(x), t.leaf(w), t.leaf(b)),
+                       "linear: x (3,4), w (4,2), b (3); accepted: x (N,I), w (I,O), b (O)",
+                       std::invalid_argument);
+}
