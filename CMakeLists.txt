@@ -5,6 +5,7 @@ project(orthorl VERSION 0.1.0 LANGUAGES CXX)
 option(ORTHORL_NATIVE "Compile with -march=native" ON)
 option(ORTHORL_BUILD_TESTS "Build the doctest suites" ON)
 option(ORTHORL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ORTHORL_GEMM_KERNEL "float32 products on orthorl's AVX-512 kernels (tensor/gemm.hpp); OFF: Eigen's" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -31,7 +32,8 @@ target_compile_options(orthorl_options INTERFACE -Wall -Wextra -Wpedantic
 # costs a malloc, a free and page faults per product at widths >= 160: keep it on the stack.
 target_compile_definitions(orthorl_options INTERFACE EIGEN_DONT_PARALLELIZE
   EIGEN_STACK_ALLOCATION_LIMIT=1048576
-  ORTHORL_NATIVE=$<BOOL:${ORTHORL_NATIVE}>)
+  ORTHORL_NATIVE=$<BOOL:${ORTHORL_NATIVE}>
+  ORTHORL_GEMM_KERNEL=$<BOOL:${ORTHORL_GEMM_KERNEL}>)
 if(ORTHORL_NATIVE)
   target_compile_options(orthorl_options INTERFACE -march=native)
 endif()

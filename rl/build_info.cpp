@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "tensor/gemm.hpp"
+
 namespace orthorl::rl {
 
 namespace {
@@ -28,6 +30,7 @@ nlohmann::json build_info() {
       {"build_type", ORTHORL_BUILD_TYPE},
       {"cxx_flags", ORTHORL_BUILD_FLAGS},
       {"march_native", bool(ORTHORL_NATIVE)},
+      {"gemm", gemm_backend()},
       {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                     "." + std::to_string(EIGEN_MINOR_VERSION)},
       {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +

@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <vector>
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && ORTHORL_GEMM_KERNEL
+#define ORTHORL_AVX512_GEMM 1
 #include <immintrin.h>
 #endif
 
@@ -28,7 +29,7 @@ void eigen_gemm(const Eigen::Map<const MatrixRM<T>>& a, bool ta,
   if (epilogue.relu) c = c.cwiseMax(T(0));
 }
 
-#if defined(__AVX512F__)
+#if ORTHORL_AVX512_GEMM
 
 constexpr int kMr = 8;    // rows of a register tile: 8 x 2 (or 8 x 1) accumulators of 16 floats
 constexpr int kNr = 32;   // columns of a register tile and of a packed panel
@@ -273,12 +274,20 @@ void kernel_gemm(const float* a, int lda, bool ta, const float* b, int ldb, bool
   }
 }
 
-#endif  // __AVX512F__
+#endif  // ORTHORL_AVX512_GEMM
 
 }  // namespace
 
+const char* gemm_backend() {
+#if ORTHORL_AVX512_GEMM
+  return "orthorl AVX-512 kernels";
+#else
+  return "Eigen";
+#endif
+}
+
 GemmPath gemm_path(int m, int n, int k, bool trans_a) {
-#if defined(__AVX512F__)
+#if ORTHORL_AVX512_GEMM
   if (m < 1 || n < 1 || k < 1) return GemmPath::kEigen;
   if (trans_a || n >= kGemmNarrow) return GemmPath::kTiles;
   if (n >= 2 && k >= kGemmDotMinK) return GemmPath::kDots;
@@ -299,7 +308,7 @@ void gemm(const Eigen::Map<const MatrixRM<T>>& a, bool trans_a,
                     std::to_string(kb) + "," + std::to_string(n) + ") into C (" +
                     std::to_string(c.rows()) + "," + std::to_string(c.cols()) +
                     "): accepted are op(A) (M,K), op(B) (K,N), C (M,N)");
-#if defined(__AVX512F__)
+#if ORTHORL_AVX512_GEMM
   if constexpr (std::is_same_v<T, float>) {
     const GemmPath path = gemm_path(m, n, k, trans_a);
     if (path == GemmPath::kTiles) {

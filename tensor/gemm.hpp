@@ -3,7 +3,8 @@
 //   M = rows of C, N = columns of C, K = the inner dimension.
 //   op(A) (M, K) is A (M, K) or, transposed, the transpose of A (K, M); op(B) (K, N) likewise.
 //
-// float32 products run on orthorl's own AVX-512 kernels when the build targets AVX-512:
+// float32 products run on orthorl's own AVX-512 kernels when the build targets AVX-512 (and
+// the CMake option ORTHORL_GEMM_KERNEL, default ON, is kept):
 //   tiles: a register tile of 8 rows x 32 columns (x 16 for the last, narrow panel), op(B)
 //          packed into 32-column panels of at most 256 rows so that a panel stays in L1, op(A)
 //          read in place, and an optional epilogue (bias, relu) applied before C is stored;
@@ -26,6 +27,8 @@ enum class GemmPath { kTiles, kDots, kEigen };
 inline constexpr int kGemmNarrow = 16;  // fewer columns than this, A as stored: dots or Eigen
 inline constexpr int kGemmDotMinK = 64;  // dots need a long inner dimension to amortise reductions
 GemmPath gemm_path(int m, int n, int k, bool trans_a);
+// "orthorl AVX-512 kernels" or "Eigen": what this build runs float32 products on.
+const char* gemm_backend();
 
 // What a product does to C after the sum, while C is still in registers: add a bias row
 // (N values, broadcast over the rows), then clamp at zero.

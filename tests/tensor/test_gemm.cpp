@@ -3,6 +3,7 @@
 // M = rows of C, N = columns of C, K = inner dimension.
 #include <doctest/doctest.h>
 
+#include <string>
 #include <vector>
 
 #include "tensor/gemm.hpp"
@@ -91,15 +92,17 @@ TEST_CASE("gemm rejects operands whose shapes do not chain") {
 }
 
 TEST_CASE("gemm says which code computes a product") {
-#if defined(__AVX512F__)
+  if (std::string(gemm_backend()) == "Eigen") {
+    CHECK(gemm_path(128, 128, 128, false) == GemmPath::kEigen);
+    return;
+  }
+  CHECK(std::string(gemm_backend()) == "orthorl AVX-512 kernels");
   CHECK(gemm_path(128, 128, 128, false) == GemmPath::kTiles);
   CHECK(gemm_path(4, 128, 4, false) == GemmPath::kTiles);
   CHECK(gemm_path(128, 2, 128, true) == GemmPath::kTiles);
   CHECK(gemm_path(128, 4, 128, false) == GemmPath::kDots);
   CHECK(gemm_path(128, 2, 4, false) == GemmPath::kEigen);
-#else
-  CHECK(gemm_path(128, 128, 128, false) == GemmPath::kEigen);
-#endif
+  CHECK(gemm_path(128, 1, 128, false) == GemmPath::kEigen);
 }
 
 TEST_CASE("gemm's epilogue adds the bias row and clamps, on the kernel's path and Eigen's") {
