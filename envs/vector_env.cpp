@@ -158,6 +158,17 @@ std::string VectorEnv::snapshot() const {
 }
 
 void VectorEnv::restore(std::string_view in) {
+  // All or nothing: when a copy refuses its part, every copy goes back to where it was.
+  const std::string before = started_ ? snapshot() : std::string();
+  try {
+    restore_from(in);
+  } catch (...) {
+    if (!before.empty()) restore_from(before);
+    throw;
+  }
+}
+
+void VectorEnv::restore_from(std::string_view in) {
   std::vector<int32_t> header(2);
   take_vec(in, header);
   if (header[0] != num_envs() || header[1] != obs_size_)

@@ -65,6 +65,7 @@ class VectorEnv {
   void restore(std::string_view bytes);
 
  private:
+  void restore_from(std::string_view bytes);  // restore() without the roll-back
   std::vector<EnvPtr> envs_;
   int obs_size_;
   int num_threads_;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
+#include "envs/minatar/minatar_snapshot.hpp"
 
 namespace orthorl::envs {
 
@@ -151,6 +152,10 @@ void Asterix::game_observe(std::span<float> obs) const {
     if (back_x >= 0 && back_x <= kLast) obs[cell(y, back_x, kChannelTrail)] = 1;
   }
 }
+
+// The state with its visitor; a restored one goes through set_game_state's checks.
+void Asterix::game_snapshot(std::string& out) const { write_state(out, s_); }
+void Asterix::game_restore(SnapshotReader& in) { set_game_state(read_state<AsterixState>(in)); }
 
 EnvPtr make_asterix(const MinAtarOptions& opt) { return std::make_unique<Asterix>(opt); }
 

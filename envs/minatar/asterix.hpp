@@ -16,6 +16,15 @@ struct AsterixEntity {
   int x = 0;           // its column
   bool lr = false;     // true: moves right (spawned at x = 0); false: moves left (x = 9)
   bool gold = false;   // true: gold, false: an enemy
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& e, F&& f) {
+    f(e.alive);
+    f(e.x);
+    f(e.lr);
+    f(e.gold);
+  }
 };
 
 // Asterix's mutable state.
@@ -27,6 +36,20 @@ struct AsterixState {
   int move_speed = 5, move_timer = 5;      // entities move every move_speed steps
   int ramp_timer = 100;                    // steps until the next difficulty ramp
   int ramp_index = 0;                      // ramps so far
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& s, F&& f) {
+    f(s.player_x);
+    f(s.player_y);
+    for (auto& e : s.entities) AsterixEntity::visit(e, f);
+    f(s.spawn_speed);
+    f(s.spawn_timer);
+    f(s.move_speed);
+    f(s.move_timer);
+    f(s.ramp_timer);
+    f(s.ramp_index);
+  }
 };
 
 class Asterix : public MinAtarEnv {
@@ -41,6 +64,8 @@ class Asterix : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
+  void game_snapshot(std::string& out) const override;
+  void game_restore(SnapshotReader& in) override;
 
  private:
   void spawn_entity();

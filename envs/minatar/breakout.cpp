@@ -8,6 +8,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
+#include "envs/minatar/minatar_snapshot.hpp"
 
 namespace orthorl::envs {
 
@@ -144,6 +145,10 @@ void Breakout::game_observe(std::span<float> obs) const {
     for (int x = 0; x < kGrid; ++x)
       if (s_.bricks[y][x]) obs[cell(y, x, kChannelBrick)] = 1;
 }
+
+// The state with its visitor; a restored one goes through set_game_state's checks.
+void Breakout::game_snapshot(std::string& out) const { write_state(out, s_); }
+void Breakout::game_restore(SnapshotReader& in) { set_game_state(read_state<BreakoutState>(in)); }
 
 EnvPtr make_breakout(const MinAtarOptions& opt) { return std::make_unique<Breakout>(opt); }
 

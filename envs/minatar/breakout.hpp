@@ -19,6 +19,20 @@ struct BreakoutState {
   int last_x = 0, last_y = 3;  // the ball's previous cell, drawn as the trail
   bool strike = false;         // the ball touched a brick on the previous step
   std::array<std::array<bool, MinAtarEnv::kGrid>, MinAtarEnv::kGrid> bricks{};  // [y][x]
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& s, F&& f) {
+    f(s.paddle);
+    f(s.ball_x);
+    f(s.ball_y);
+    f(s.ball_dir);
+    f(s.last_x);
+    f(s.last_y);
+    f(s.strike);
+    for (auto& row : s.bricks)
+      for (auto& b : row) f(b);
+  }
 };
 
 class Breakout : public MinAtarEnv {
@@ -33,6 +47,8 @@ class Breakout : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
+  void game_snapshot(std::string& out) const override;
+  void game_restore(SnapshotReader& in) override;
 
  private:
   BreakoutState s_;

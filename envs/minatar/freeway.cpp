@@ -9,6 +9,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
+#include "envs/minatar/minatar_snapshot.hpp"
 
 namespace orthorl::envs {
 
@@ -42,7 +43,8 @@ Freeway::Freeway(const MinAtarOptions& opt)
 void Freeway::set_game_state(const FreewayState& s) {
   check_field("pos", s.pos, 0, kLast);
   check_field("move_timer", s.move_timer, 0, kPlayerSpeed);
-  check_field("terminate_timer", s.terminate_timer, 0, kTimeLimit);
+  // The step that ends the episode leaves the clock at -1.
+  check_field("terminate_timer", s.terminate_timer, -1, kTimeLimit);
   for (int i = 0; i < FreewayState::kCars; ++i) {
     const FreewayCar& c = s.cars[i];
     const std::string car = "cars[" + std::to_string(i) + "].";
@@ -133,6 +135,10 @@ void Freeway::game_observe(std::span<float> obs) const {
     obs[cell(c.y, back_x, kChannelSpeed1 + std::abs(c.speed) - 1)] = 1;
   }
 }
+
+// The state with its visitor; a restored one goes through set_game_state's checks.
+void Freeway::game_snapshot(std::string& out) const { write_state(out, s_); }
+void Freeway::game_restore(SnapshotReader& in) { set_game_state(read_state<FreewayState>(in)); }
 
 EnvPtr make_freeway(const MinAtarOptions& opt) { return std::make_unique<Freeway>(opt); }
 

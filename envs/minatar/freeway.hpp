@@ -15,6 +15,15 @@ struct FreewayCar {
   int x = 0, y = 1;
   int timer = 1;  // moves when 0, then restarts at |speed|: one move every |speed| + 1 steps
   int speed = 1;  // in {-5..-1, 1..5}
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& c, F&& f) {
+    f(c.x);
+    f(c.y);
+    f(c.timer);
+    f(c.speed);
+  }
 };
 
 // Freeway's mutable state.
@@ -24,6 +33,15 @@ struct FreewayState {
   int move_timer = 3;              // steps before the chicken may move again
   int terminate_timer = 2500;      // the episode ends when it drops below 0
   std::array<FreewayCar, kCars> cars{};
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& s, F&& f) {
+    f(s.pos);
+    f(s.move_timer);
+    f(s.terminate_timer);
+    for (auto& c : s.cars) FreewayCar::visit(c, f);
+  }
 };
 
 class Freeway : public MinAtarEnv {
@@ -38,6 +56,8 @@ class Freeway : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
+  void game_snapshot(std::string& out) const override;
+  void game_restore(SnapshotReader& in) override;
 
  private:
   void randomize_cars(bool initialize);

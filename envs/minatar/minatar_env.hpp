@@ -10,6 +10,10 @@
 //   starts at 0 and, as in MinAtar, is not cleared by reset().
 // - One Rng stream per env, shared by the sticky draw and the game logic, as in MinAtar.
 // - An optional step cap truncates an episode (MinAtar itself registers none).
+// - snapshot() is a header (format tag, env id, the options a trajectory depends on), the
+//   stream, the last executed action, the step count and flags, then the game's state, all
+//   field by field (minatar_snapshot.hpp); restore() checks them all and assigns nothing
+//   unless every check passes.
 #pragma once
 
 #include <array>
@@ -18,6 +22,8 @@
 #include "tensor/rng.hpp"
 
 namespace orthorl::envs {
+
+class SnapshotReader;  // minatar_snapshot.hpp
 
 struct MinAtarOptions {
   double sticky_action_prob = 0.1;  // probability of repeating the previous executed action
@@ -37,6 +43,8 @@ class MinAtarEnv : public Env {
   void reset(std::optional<uint64_t> seed, std::span<float> obs) override;
   StepResult step(int action, std::span<float> obs) override;
   std::string render() const override;
+  std::string snapshot() const override;  // after reset() only
+  void restore(std::string_view bytes) override;
 
   int channels() const { return channels_; }
   const std::vector<int>& action_map() const { return action_map_; }  // agent -> full action
@@ -50,6 +58,11 @@ class MinAtarEnv : public Env {
   virtual void game_reset() = 0;
   virtual double game_step(int full_action, bool& terminal) = 0;
   virtual void game_observe(std::span<float> obs) const = 0;
+  // The game's part of a snapshot: game_snapshot appends the state with its visitor;
+  // game_restore reads one back and assigns it through set_game_state, which checks every
+  // field first (so the assignment is the last thing that may throw, and all or nothing).
+  virtual void game_snapshot(std::string& out) const = 0;
+  virtual void game_restore(SnapshotReader& in) = 0;
 
   // obs index of cell (y, x) on channel c.
   int cell(int y, int x, int c) const { return (y * kGrid + x) * channels_ + c; }
@@ -60,6 +73,7 @@ class MinAtarEnv : public Env {
  private:
   void check_obs_buffer(std::span<float> obs) const;
   void observe(std::span<float> obs) const;
+  std::string pack() const;  // the snapshot's bytes, also before reset (restore needs its size)
 
   std::string id_;
   int channels_;

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
+#include "envs/minatar/minatar_snapshot.hpp"
 
 namespace orthorl::envs {
 
@@ -96,7 +97,9 @@ void Seaquest::set_game_state(const SeaquestState& s) {
                                 " cannot be at "
                                 "sub_x = " +
                                 std::to_string(s.sub_x) + " (its back cell would be off the grid)");
-  check_field("oxygen", s.oxygen, -1, kMaxOxygen);
+  // Oxygen reaches -1 on the last breath; the step that then ends the episode under water
+  // leaves -2.
+  check_field("oxygen", s.oxygen, -2, kMaxOxygen);
   check_field("diver_count", s.diver_count, std::numeric_limits<int>::min(), kMaxDiverCount);
   check_list("friendly_bullets", s.friendly_bullets, 0, kLowestSubRow, 0, 0);
   check_list("enemy_bullets", s.enemy_bullets, kFirstSpawnRow, kSpawnRows, 0, 0);
@@ -367,6 +370,10 @@ void Seaquest::game_observe(std::span<float> obs) const {
   for (int i = 0; i < s_.subs.size; ++i) draw(s_.subs[i], kChannelSub);
   for (int i = 0; i < s_.divers.size; ++i) draw(s_.divers[i], kChannelDiver);
 }
+
+// The state with its visitor; a restored one goes through set_game_state's checks.
+void Seaquest::game_snapshot(std::string& out) const { write_state(out, s_); }
+void Seaquest::game_restore(SnapshotReader& in) { set_game_state(read_state<SeaquestState>(in)); }
 
 EnvPtr make_seaquest(const MinAtarOptions& opt) { return std::make_unique<Seaquest>(opt); }
 

@@ -22,6 +22,16 @@ struct SeaquestEntity {
   bool right = false;  // moving (a bullet: flying) towards larger x
   int move_timer = 0;  // divers, fish and enemy subs: steps until the next move
   int shot_timer = 0;  // enemy subs: steps until the next shot
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& e, F&& f) {
+    f(e.x);
+    f(e.y);
+    f(e.right);
+    f(e.move_timer);
+    f(e.shot_timer);
+  }
 };
 
 // A list of at most N entities in insertion order; erase keeps the order of the rest.
@@ -44,6 +54,14 @@ struct SeaquestList {
   void erase(int i) {
     std::copy(items.begin() + i + 1, items.begin() + size, items.begin() + i);
     --size;
+  }
+
+  // The size, then all N slots (so a snapshot has one fixed size; slots past the size are
+  // never read by the game). S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& l, F&& f) {
+    f(l.size);
+    for (auto& e : l.items) SeaquestEntity::visit(e, f);
   }
 };
 
@@ -73,6 +91,28 @@ struct SeaquestState {
   int ramp_index = 0;          // surfacings with a speed-up
   int shot_timer = 0;          // the player's cool-down
   bool surface = true;         // at the surface since the last surfacing
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& s, F&& f) {
+    f(s.sub_x);
+    f(s.sub_y);
+    f(s.sub_right);
+    f(s.oxygen);
+    f(s.diver_count);
+    SeaquestList<kMaxFriendlyBullets>::visit(s.friendly_bullets, f);
+    SeaquestList<kMaxEnemyBullets>::visit(s.enemy_bullets, f);
+    SeaquestList<kMaxEnemies>::visit(s.fish, f);
+    SeaquestList<kMaxEnemies>::visit(s.subs, f);
+    SeaquestList<kMaxDivers>::visit(s.divers, f);
+    f(s.enemy_spawn_speed);
+    f(s.enemy_spawn_timer);
+    f(s.diver_spawn_timer);
+    f(s.move_speed);
+    f(s.ramp_index);
+    f(s.shot_timer);
+    f(s.surface);
+  }
 };
 
 class Seaquest : public MinAtarEnv {
@@ -87,6 +127,8 @@ class Seaquest : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
+  void game_snapshot(std::string& out) const override;
+  void game_restore(SnapshotReader& in) override;
 
  private:
   void spawn_enemy();

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
+#include "envs/minatar/minatar_snapshot.hpp"
 
 namespace orthorl::envs {
 
@@ -231,6 +232,12 @@ void SpaceInvaders::game_observe(std::span<float> obs) const {
       if (s_.enemy_bullets[y][x]) obs[cell(y, x, kChannelEnemyBullet)] = 1;
     }
   }
+}
+
+// The state with its visitor; a restored one goes through set_game_state's checks.
+void SpaceInvaders::game_snapshot(std::string& out) const { write_state(out, s_); }
+void SpaceInvaders::game_restore(SnapshotReader& in) {
+  set_game_state(read_state<SpaceInvadersState>(in));
 }
 
 EnvPtr make_space_invaders(const MinAtarOptions& opt) {

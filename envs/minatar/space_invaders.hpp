@@ -27,6 +27,25 @@ struct SpaceInvadersState {
   int alien_shot_timer = 10;  // steps until the nearest alien shoots
   int shot_timer = 0;         // the cannon's cool-down
   int ramp_index = 0;         // waves cleared with a speed-up
+
+  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
+  template <typename S, typename F>
+  static void visit(S& s, F&& f) {
+    const auto map = [&f](auto& m) {
+      for (auto& row : m)
+        for (auto& b : row) f(b);
+    };
+    f(s.pos);
+    map(s.aliens);
+    map(s.friendly_bullets);
+    map(s.enemy_bullets);
+    f(s.alien_dir);
+    f(s.move_interval);
+    f(s.alien_move_timer);
+    f(s.alien_shot_timer);
+    f(s.shot_timer);
+    f(s.ramp_index);
+  }
 };
 
 class SpaceInvaders : public MinAtarEnv {
@@ -41,6 +60,8 @@ class SpaceInvaders : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
+  void game_snapshot(std::string& out) const override;
+  void game_restore(SnapshotReader& in) override;
 
  private:
   SpaceInvadersState s_;
