@@ -15,7 +15,7 @@ case "$job" in
 esac
 
 # Debian packages the build, the tests and the plots need. The reference BLAS is never
-# linked: Eigen's own kernels do the linear algebra.
+# linked: float32 products run on orthorl's own kernels (tensor/gemm.hpp), the rest on Eigen.
 packages=(g++ cmake ninja-build git libeigen3-dev doctest-dev libbenchmark-dev
   libmujoco-dev libqhull-dev libmujoco-samples nlohmann-json3-dev libcli11-dev
   python3 python3-matplotlib python3-numpy)
