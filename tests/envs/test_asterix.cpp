@@ -446,7 +446,10 @@ TEST_CASE("Asterix's sticky actions repeat the last executed action, also across
   CHECK(carried < 140);
 }
 
-TEST_CASE("Asterix's random-policy return and length agree with MinAtar's within sampling error") {
-  Asterix env{MinAtarOptions{}};  // minimal set, sticky 0.1, ramping on
-  orthorl::test::check_random_policy_against_minatar(env, "Asterix-MinAtar");
+TEST_CASE(
+    "Asterix's random-policy return and length agree with MinAtar's within sampling error, "
+    "both action sets") {
+  // Sticky 0.1, ramping on; the minimal set n, l, u, r, d and the full six.
+  for (const char* set : {"minimal", "full"})
+    orthorl::test::check_random_policy_against_minatar("Asterix-MinAtar", set);
 }

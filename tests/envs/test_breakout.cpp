@@ -376,7 +376,10 @@ TEST_CASE("Breakout's sticky actions repeat the last executed action, also acros
   CHECK(carried < 140);
 }
 
-TEST_CASE("Breakout's random-policy return and length agree with MinAtar's within sampling error") {
-  Breakout env{MinAtarOptions{}};  // minimal set, sticky 0.1, ramping on
-  orthorl::test::check_random_policy_against_minatar(env, "Breakout-MinAtar");
+TEST_CASE(
+    "Breakout's random-policy return and length agree with MinAtar's within sampling error, "
+    "both action sets") {
+  // Sticky 0.1, no ramping in Breakout; the minimal set n, l, r and the full six.
+  for (const char* set : {"minimal", "full"})
+    orthorl::test::check_random_policy_against_minatar("Breakout-MinAtar", set);
 }

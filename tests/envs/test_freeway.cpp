@@ -1,7 +1,9 @@
 // Freeway-MinAtar: the rules on crafted situations (MinAtar v1.0.15 as REFERENCES.md 4.3
-// describes it), determinism, the spaces, sticky actions, both action sets, and the fixed
-// 2501-step episode under the random policy.
+// describes it), determinism, the spaces, sticky actions, both action sets, and the
+// uniform-random policy's statistics (fixed 2501-step episodes) against the reference's.
 #include <doctest/doctest.h>
+
+#include "minatar_reference.hpp"
 
 #include <cstdlib>
 #include <stdexcept>
@@ -364,4 +366,13 @@ TEST_CASE("Freeway's sticky actions repeat the last executed action, also across
   }
   CHECK(carried > 60);
   CHECK(carried < 140);
+}
+
+TEST_CASE(
+    "Freeway's random-policy return and length agree with MinAtar's within sampling error, "
+    "both action sets") {
+  // Sticky 0.1, no ramping; the minimal set n, u, d and the full six. Every episode
+  // lasts 2501 steps on both sides, so the lengths must agree exactly.
+  for (const char* set : {"minimal", "full"})
+    orthorl::test::check_random_policy_against_minatar("Freeway-MinAtar", set);
 }

@@ -1,7 +1,10 @@
 // Seaquest-MinAtar: the rules on crafted situations (MinAtar v1.0.15 as REFERENCES.md 4.6
 // describes it, quirks included), the spawn draws replayed from the env's stream, the env
-// checker, determinism, the spaces, sticky actions and both action sets.
+// checker, determinism, the spaces, sticky actions, both action sets, and the uniform-random
+// policy's statistics against the reference implementation's.
 #include <doctest/doctest.h>
+
+#include "minatar_reference.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -573,4 +576,12 @@ TEST_CASE("Seaquest sticky actions repeat the last executed action, also across 
     last = predicted;
   }
   CHECK(repeats > 300);
+}
+
+TEST_CASE(
+    "Seaquest's random-policy return and length agree with MinAtar's within sampling error, "
+    "both action sets") {
+  // Sticky 0.1, ramping on; the minimal set is already all six actions.
+  for (const char* set : {"minimal", "full"})
+    orthorl::test::check_random_policy_against_minatar("Seaquest-MinAtar", set);
 }

@@ -1,7 +1,10 @@
 // SpaceInvaders-MinAtar: the rules on crafted situations (MinAtar v1.0.15 as REFERENCES.md 4.5
 // describes it), the env checker, determinism, the spaces, sticky actions (replayed draw by
-// draw: the game itself draws nothing) and both action sets.
+// draw: the game itself draws nothing), both action sets, and the uniform-random policy's
+// statistics against the reference implementation's.
 #include <doctest/doctest.h>
+
+#include "minatar_reference.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -451,4 +454,12 @@ TEST_CASE("SpaceInvaders sticky actions repeat the last executed action, also ac
     REQUIRE(stuck.game_state().pos == 5);
     REQUIRE(count(stuck.game_state().friendly_bullets) == 0);
   }
+}
+
+TEST_CASE(
+    "SpaceInvaders's random-policy return and length agree with MinAtar's within sampling error, "
+    "both action sets") {
+  // Sticky 0.1, ramping on; the minimal set n, l, r, f and the full six.
+  for (const char* set : {"minimal", "full"})
+    orthorl::test::check_random_policy_against_minatar("SpaceInvaders-MinAtar", set);
 }

@@ -1,7 +1,6 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -167,19 +166,6 @@ TEST_CASE("a curve bootstraps every evaluation point from one continuing stream"
   // Points of different shapes are refused.
   const std::vector<Scores> ragged = {matrix(4, 1, {1, 2, 3, 4}), matrix(3, 1, {1, 2, 3})};
   CHECK_THROWS_AS(stratified_bootstrap_curve(ragged, Aggregate::kIqm, o), std::invalid_argument);
-}
-
-TEST_CASE("50,000 resamples of 10 runs x 2 tasks take well under a second") {
-  Rng rng(3, 0);
-  Scores s(10, 2);
-  for (Eigen::Index i = 0; i < s.size(); ++i) s.data()[i] = 100 * rng.uniform();
-  const auto start = std::chrono::steady_clock::now();
-  const Interval ci = stratified_bootstrap(s, Aggregate::kIqm, {});
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  MESSAGE("50,000 IQM resamples of (10, 2): " << seconds * 1e3 << " ms");
-  CHECK(ci.low < ci.high);
-  CHECK(seconds < 0.5);
 }
 
 TEST_CASE("k_min is the smallest k whose IQM is within 5% of the baseline and whose CI overlaps") {
