@@ -2,8 +2,11 @@
 // thread, the observation written every step, random actions drawn before the timed loop,
 // ended episodes reset without a seed. BM_VectorEnv_step/<id>/threads:T: env steps per second
 // of a VectorEnv of 64 copies on T OpenMP threads (wall-clock time; the speed-up is the ratio of
-// the threads:2 and threads:1 rates).
+// the threads:2 and threads:1 rates). BM_ForkJoin/<how>: one two-thread parallel loop over 64
+// items that each store one int, on OpenMP (`omp parallel for`, libgomp) and on the ThreadTeam
+// VectorEnv steps on: the fixed cost of a parallel vector step.
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <span>
 #include <string>
@@ -12,6 +15,7 @@
 #include "envs/registry.hpp"
 #include "envs/vector_env.hpp"
 #include "tensor/rng.hpp"
+#include "tensor/thread_team.hpp"
 
 namespace {
 using orthorl::Rng;
@@ -62,6 +66,25 @@ void BM_VectorEnv_step(benchmark::State& state, const std::string& id, int threa
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * kVectorCopies);
 }
+void BM_ForkJoin_openmp(benchmark::State& state) {
+  std::vector<int> slots(kVectorCopies);
+  for (auto _ : state) {
+#pragma omp parallel for schedule(static) num_threads(2)
+    for (int i = 0; i < kVectorCopies; ++i) slots[size_t(i)] = i;
+    benchmark::DoNotOptimize(slots.data());
+  }
+}
+BENCHMARK(BM_ForkJoin_openmp)->UseRealTime();
+
+void BM_ForkJoin_team(benchmark::State& state) {
+  orthorl::ThreadTeam team(2);
+  std::vector<int> slots(kVectorCopies);
+  for (auto _ : state) {
+    team.run(kVectorCopies, [&slots](int i) { slots[size_t(i)] = i; });
+    benchmark::DoNotOptimize(slots.data());
+  }
+}
+BENCHMARK(BM_ForkJoin_team)->UseRealTime();
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -12,7 +12,7 @@
 
 namespace orthorl::envs {
 
-VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) : num_threads_(num_threads) {
+VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   if (n <= 0) throw std::invalid_argument("VectorEnv: n must be >= 1, got " + std::to_string(n));
   if (num_threads < 0)
     throw std::invalid_argument("VectorEnv: num_threads must be >= 0 (0 = OpenMP's default), got " +
@@ -38,6 +38,7 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) : num_thre
   running_length_.assign(n, 0);
   episode_length_.assign(n, 0);
   errors_.assign(n, nullptr);
+  team_ = std::make_unique<ThreadTeam>(num_threads > 0 ? num_threads : omp_get_max_threads());
 }
 
 void VectorEnv::reset(uint64_t seed) {
@@ -70,10 +71,8 @@ void VectorEnv::step(std::span<const int> actions) {
                                   std::to_string(i) + " is outside " + action_space().str());
 
   // Each copy steps into its final_obs slot, then resets into or copies to its obs slot.
-  const int threads = num_threads_ > 0 ? num_threads_ : omp_get_max_threads();
   const size_t o = size_t(obs_size_);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
+  team_->run(n, [this, actions, o](int i) {
     try {
       const std::span<float> fin(final_obs_.data() + i * o, o), next(obs_.data() + i * o, o);
       const StepResult r = envs_[i]->step(actions[i], fin);
@@ -94,9 +93,9 @@ void VectorEnv::step(std::span<const int> actions) {
     } catch (...) {
       errors_[i] = std::current_exception();
     }
-  }
+  });
 
-  // An exception inside the parallel loop is rethrown here, the lowest copy's first.
+  // An exception inside a copy's step is rethrown here, the lowest copy's first.
   for (int i = 0; i < n; ++i)
     if (errors_[i]) {
       const std::exception_ptr e = errors_[i];

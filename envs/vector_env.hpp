@@ -1,11 +1,13 @@
-// VectorEnv: N copies of one env, stepped in parallel with OpenMP.
+// VectorEnv: N copies of one env, stepped in parallel on a ThreadTeam.
 //
 // N = number of copies, O = observation_space().numel() of one copy.
 //
 // Seeding: reset(s) resets copy i with the seed Rng(s, Rng::kStreamEnv + i).next(), so every
 // copy owns its random stream; later resets of a copy continue its stream (reset without a seed).
-// Parallelism: one `omp parallel for` over copies, each copy writing only its own slots, so the
-// results are the same bytes at any thread count.
+// Parallelism: the copies in contiguous blocks on a ThreadTeam (tensor/thread_team.hpp: OpenMP's
+// static schedule without its futex system calls, which cost more than a step of 64 cheap copies),
+// each copy writing only its own slots, so the results are the same bytes at any thread count.
+// The thread count is fixed at construction; 0 takes OpenMP's default (OMP_NUM_THREADS).
 //
 // Autoreset mode: SAME_STEP (Gymnasium's AutoresetMode.SAME_STEP). When copy i ends on a step
 // (terminated or truncated), that step reports the ended episode's reward, terminated and
@@ -23,12 +25,14 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "envs/env.hpp"
+#include "tensor/thread_team.hpp"
 
 namespace orthorl::envs {
 
@@ -36,7 +40,7 @@ class VectorEnv {
  public:
   using Factory = std::function<EnvPtr()>;
 
-  // n copies made by make_env; num_threads 0 uses OpenMP's default.
+  // n copies made by make_env, stepped on num_threads threads (0: OpenMP's default).
   VectorEnv(int n, const Factory& make_env, int num_threads = 0);
 
   int num_envs() const { return int(envs_.size()); }
@@ -68,7 +72,7 @@ class VectorEnv {
   void restore_from(std::string_view bytes);  // restore() without the roll-back
   std::vector<EnvPtr> envs_;
   int obs_size_;
-  int num_threads_;
+  std::unique_ptr<ThreadTeam> team_;
   bool started_ = false;
   std::vector<float> obs_, final_obs_;
   std::vector<double> rewards_;

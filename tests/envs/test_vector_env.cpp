@@ -140,10 +140,11 @@ TEST_CASE("a truncated copy keeps its final observation for bootstrapping (CartP
   CHECK(v.episode_length()[0] == 1);
 }
 
-TEST_CASE("vector env results are the same bytes on one and on two OpenMP threads") {
-  VectorEnv one(16, make_cartpole, 1), two(16, make_cartpole, 2);
+TEST_CASE("vector env results are the same bytes on one, two and three threads") {
+  VectorEnv one(16, make_cartpole, 1), two(16, make_cartpole, 2), three(16, make_cartpole, 3);
   one.reset(5);
   two.reset(5);
+  three.reset(5);
   Rng actions(5, Rng::kStreamAgent);
   std::vector<int> a(16);
   int episodes = 0;
@@ -151,7 +152,9 @@ TEST_CASE("vector env results are the same bytes on one and on two OpenMP thread
     for (int& x : a) x = int(actions.integer(2));
     one.step(a);
     two.step(a);
+    three.step(a);
     REQUIRE(snapshot(one) == snapshot(two));
+    REQUIRE(snapshot(one) == snapshot(three));
     for (int i = 0; i < 16; ++i) episodes += one.done(i);
   }
   CHECK(episodes > 100);

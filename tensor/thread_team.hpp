@@ -1,0 +1,72 @@
+// ThreadTeam: a fixed team of threads for fine-grained parallel loops over independent items,
+// such as one step of every copy in a vector env (a few microseconds of work in all).
+//
+// Why not `omp parallel for`: libgomp ends every barrier with a futex wake system call, whether
+// or not a thread sleeps, and a parallel region has two barriers. On the 2-core VM this was
+// measured on a system call costs 1.2 us, and an empty two-thread region over 64 items 3.6 us
+// (bench_envs BM_ForkJoin_openmp), more than 64 CartPole steps. Here the team's threads wait by
+// spinning for a while (kSpinRounds pause instructions) and only then sleep, and a run() wakes
+// sleepers only when there are any, so a fork and join is a few cache-line transfers: 0.63 us
+// (BM_ForkJoin_team) when the team is busy.
+//
+// Schedule: run(n, f) splits [0, n) into threads() contiguous blocks, block t = [t n / T,
+// (t + 1) n / T), as OpenMP's schedule(static); the caller's thread runs block 0. Which thread
+// runs an item never changes what it computes, so callers that write each item's result to its
+// own slot get the same bytes at any thread count.
+//
+// f must not throw: an exception escaping f on a team thread would end the program, so a
+// caller that can fail catches inside f (VectorEnv keeps one exception per copy). run() is not
+// reentrant and is called from one thread at a time.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+namespace orthorl {
+
+class ThreadTeam {
+ public:
+  // Pause instructions a thread spins before it sleeps: 0.66 ms on the Zen 5 this was measured on,
+  // about as long as libgomp spins by default.
+  static constexpr int kSpinRounds = 1 << 15;
+
+  // threads >= 1: the caller plus threads - 1 team threads, started here.
+  explicit ThreadTeam(int threads);
+  ~ThreadTeam();
+  ThreadTeam(const ThreadTeam&) = delete;
+  ThreadTeam& operator=(const ThreadTeam&) = delete;
+
+  int threads() const { return threads_; }
+
+  // f(i) for every i in [0, n), blocks as above; returns when every call has returned.
+  template <typename F>
+  void run(int n, F&& f) {
+    auto call = [](void* ctx, int begin, int end) {
+      for (int i = begin; i < end; ++i) (*static_cast<F*>(ctx))(i);
+    };
+    run_blocks(n, call, &f);
+  }
+
+ private:
+  using BlockFn = void (*)(void* ctx, int begin, int end);
+  void run_blocks(int n, BlockFn fn, void* ctx);
+  void work(int t);  // the loop of team thread t (1 .. threads - 1)
+
+  const int threads_;
+  // The job of the current generation, written by run() before it raises the generation, on
+  // the generation's cache line so that one transfer hands over both.
+  struct alignas(64) Job {
+    std::atomic<uint64_t> generation{0};  // one more per run(), and at shutdown
+    BlockFn fn = nullptr;
+    void* ctx = nullptr;
+    int n = 0;
+    bool stop = false;
+  } job_;
+  alignas(64) std::atomic<int> sleepers_{0};       // team threads inside generation.wait
+  alignas(64) std::atomic<uint64_t> finished_{0};  // blocks finished by team threads, all runs
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace orthorl
