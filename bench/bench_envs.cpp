@@ -1,7 +1,7 @@
 // Environment throughput. BM_Env_step/<id>: steps per second of each registered env on one
 // thread, the observation written every step, random actions drawn before the timed loop,
 // ended episodes reset without a seed. BM_VectorEnv_step/<id>/threads:T: env steps per second
-// of a VectorEnv of 64 copies on T OpenMP threads (wall-clock time; the speed-up is the ratio of
+// of a VectorEnv of 64 copies on T threads (wall-clock time; the speed-up is the ratio of
 // the threads:2 and threads:1 rates). BM_ForkJoin/<how>: one two-thread parallel loop over 64
 // items that each store one int, on OpenMP (`omp parallel for`, libgomp) and on the ThreadTeam
 // VectorEnv steps on: the fixed cost of a parallel vector step.

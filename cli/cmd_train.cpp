@@ -60,7 +60,7 @@ void add_train_command(CLI::App& app) {
   sub->add_option("--k", args->k, "Bottleneck dimension");
   sub->add_option("--seed", args->seed, "Run seed")->capture_default_str();
   sub->add_option("--steps", args->steps, "Total env steps (overrides total_timesteps)");
-  sub->add_option("--threads", args->threads, "OpenMP threads for the vector env");
+  sub->add_option("--threads", args->threads, "threads that step the vector env");
   sub->add_option("--set", args->sets, "Override any preset key: --set key=value");
   sub->add_option("--out", args->out, "Run directory")->required();
   sub->add_flag("--resume", args->resume, "Continue from the run directory's checkpoint");

@@ -40,7 +40,7 @@ struct DqnConfig {
   int num_evals = 100;                // evaluations over training
   double test_epsilon = 0.0;          // epsilon during evaluation
   int checkpoint_every_evals = 10;    // write checkpoint/ every this many evaluations
-  int threads = 1;                    // OpenMP threads for the vector env
+  int threads = 1;                    // threads that step the vector env (ThreadTeam)
   std::string env_options = "";       // env options, "key=value;key=value" (MinAtar)
 };
 
