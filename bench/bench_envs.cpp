@@ -6,7 +6,6 @@
 // items that each store one int, on OpenMP (`omp parallel for`, libgomp) and on the ThreadTeam
 // VectorEnv steps on: the fixed cost of a parallel vector step.
 #include <benchmark/benchmark.h>
-#include <omp.h>
 
 #include <span>
 #include <string>
