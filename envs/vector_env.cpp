@@ -1,10 +1,9 @@
 #include "envs/vector_env.hpp"
 
-#include <cstring>
-
 #include <omp.h>
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -33,10 +32,9 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   rewards_.assign(n, 0.0);
   terminated_.assign(n, 0);
   truncated_.assign(n, 0);
-  running_return_.assign(n, 0.0);
   episode_return_.assign(n, 0.0);
-  running_length_.assign(n, 0);
   episode_length_.assign(n, 0);
+  slots_.assign(n, Slot{});
   errors_.assign(n, nullptr);
   team_ = std::make_unique<ThreadTeam>(num_threads > 0 ? num_threads : omp_get_max_threads());
 }
@@ -51,8 +49,7 @@ void VectorEnv::reset(uint64_t seed) {
   std::fill(rewards_.begin(), rewards_.end(), 0.0);
   std::fill(terminated_.begin(), terminated_.end(), 0);
   std::fill(truncated_.begin(), truncated_.end(), 0);
-  std::fill(running_return_.begin(), running_return_.end(), 0.0);
-  std::fill(running_length_.begin(), running_length_.end(), 0);
+  std::fill(slots_.begin(), slots_.end(), Slot{});
   std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
   std::fill(episode_length_.begin(), episode_length_.end(), 0);
   started_ = true;
@@ -70,29 +67,22 @@ void VectorEnv::step(std::span<const int> actions) {
       throw std::invalid_argument("VectorEnv: action " + std::to_string(actions[i]) + " for copy " +
                                   std::to_string(i) + " is outside " + action_space().str());
 
-  // Each copy steps into its final_obs slot, then resets into or copies to its obs slot.
-  const size_t o = size_t(obs_size_);
-  team_->run(n, [this, actions, o](int i) {
-    try {
-      const std::span<float> fin(final_obs_.data() + i * o, o), next(obs_.data() + i * o, o);
-      const StepResult r = envs_[i]->step(actions[i], fin);
-      rewards_[i] = r.reward;
-      terminated_[i] = r.terminated;
-      truncated_[i] = r.truncated;
-      running_return_[i] += r.reward;
-      running_length_[i] += 1;
-      if (r.done()) {
-        episode_return_[i] = running_return_[i];
-        episode_length_[i] = running_length_[i];
-        running_return_[i] = 0.0;
-        running_length_[i] = 0;
-        envs_[i]->reset(std::nullopt, next);
-      } else {
-        std::copy(fin.begin(), fin.end(), next.begin());
-      }
-    } catch (...) {
-      errors_[i] = std::current_exception();
+  // Each block of copies steps into its slots, then publishes them. The block copies what it
+  // needs of *this into its own frame first, so that a team thread reads the caller's memory
+  // once per step rather than after every copy. Block 0 steps its copies from the top down, the
+  // others bottom up, so that two threads' hardware prefetchers, running ahead of their streams,
+  // never run into the other block's rows and copies across the boundary they share: with both
+  // bottom up, the first third of block 1 ran up to 4 times slower (measured on two threads).
+  const Rows rows{envs_.data(), slots_.data(),  errors_.data(),   final_obs_.data(),
+                  obs_.data(),  actions.data(), size_t(obs_size_)};
+  team_->run_ranges(n, [&rows, this](int begin, int end) {
+    const Rows r = rows;
+    if (begin == 0) {
+      for (int i = end - 1; i >= begin; --i) step_copy(r, i);
+    } else {
+      for (int i = begin; i < end; ++i) step_copy(r, i);
     }
+    publish(begin, end);
   });
 
   // An exception inside a copy's step is rethrown here, the lowest copy's first.
@@ -102,6 +92,42 @@ void VectorEnv::step(std::span<const int> actions) {
       std::fill(errors_.begin(), errors_.end(), nullptr);
       std::rethrow_exception(e);
     }
+}
+
+void VectorEnv::step_copy(const Rows& r, int i) {
+  // Copy i steps into its final_obs row, then resets into or copies to its obs row.
+  const std::span<float> fin(r.final_obs + i * r.o, r.o), next(r.obs + i * r.o, r.o);
+  Slot& s = r.slots[i];
+  try {
+    const StepResult res = r.envs[i]->step(r.actions[i], fin);
+    s.reward = res.reward;
+    s.terminated = res.terminated;
+    s.truncated = res.truncated;
+    s.running_return += res.reward;
+    s.running_length += 1;
+    if (res.done()) {
+      s.episode_return = s.running_return;
+      s.episode_length = s.running_length;
+      s.running_return = 0.0;
+      s.running_length = 0;
+      r.envs[i]->reset(std::nullopt, next);
+    } else {
+      std::copy(fin.begin(), fin.end(), next.begin());
+    }
+  } catch (...) {
+    r.errors[i] = std::current_exception();
+  }
+}
+
+void VectorEnv::publish(int begin, int end) {
+  for (int i = begin; i < end; ++i) {
+    const Slot& s = slots_[i];
+    rewards_[i] = s.reward;
+    terminated_[i] = s.terminated;
+    truncated_[i] = s.truncated;
+    episode_return_[i] = s.episode_return;
+    episode_length_[i] = s.episode_length;
+  }
 }
 
 namespace {
@@ -149,9 +175,15 @@ std::string VectorEnv::snapshot() const {
   put_vec(out, rewards_);
   put_vec(out, terminated_);
   put_vec(out, truncated_);
-  put_vec(out, running_return_);
+  std::vector<double> running_return(slots_.size());
+  std::vector<int> running_length(slots_.size());
+  for (size_t i = 0; i < slots_.size(); ++i) {
+    running_return[i] = slots_[i].running_return;
+    running_length[i] = slots_[i].running_length;
+  }
+  put_vec(out, running_return);
   put_vec(out, episode_return_);
-  put_vec(out, running_length_);
+  put_vec(out, running_length);
   put_vec(out, episode_length_);
   return out;
 }
@@ -181,11 +213,16 @@ void VectorEnv::restore_from(std::string_view in) {
   take_vec(in, rewards_);
   take_vec(in, terminated_);
   take_vec(in, truncated_);
-  take_vec(in, running_return_);
+  std::vector<double> running_return(slots_.size());
+  std::vector<int> running_length(slots_.size());
+  take_vec(in, running_return);
   take_vec(in, episode_return_);
-  take_vec(in, running_length_);
+  take_vec(in, running_length);
   take_vec(in, episode_length_);
   if (!in.empty()) throw std::invalid_argument("VectorEnv snapshot has trailing bytes");
+  for (size_t i = 0; i < slots_.size(); ++i)
+    slots_[i] = Slot{rewards_[i],        running_return[i], episode_return_[i], running_length[i],
+                     episode_length_[i], terminated_[i],    truncated_[i]};
   started_ = true;
 }
 

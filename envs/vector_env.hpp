@@ -77,9 +77,32 @@ class VectorEnv {
   std::vector<float> obs_, final_obs_;
   std::vector<double> rewards_;
   std::vector<uint8_t> terminated_, truncated_;
-  std::vector<double> running_return_, episode_return_;
-  std::vector<int> running_length_, episode_length_;
-  std::vector<std::exception_ptr> errors_;  // a copy's exception, rethrown after the loop
+  std::vector<double> episode_return_;
+  std::vector<int> episode_length_;
+
+  // What a step writes of copy i, on a cache line of its own. Copies next to each other in the
+  // public arrays above share a line (all 64 flags of terminated_ share one), and two threads
+  // writing one line copy by copy pass it back and forth at every write; so a block of copies
+  // steps into its slots and then writes its part of the public arrays in one go.
+  struct alignas(64) Slot {
+    double reward = 0, running_return = 0, episode_return = 0;
+    int running_length = 0, episode_length = 0;
+    uint8_t terminated = 0, truncated = 0;
+  };
+  std::vector<Slot> slots_;
+  // Where one step reads and writes, for a block to copy once into its own frame.
+  struct Rows {
+    EnvPtr* envs;
+    Slot* slots;
+    std::exception_ptr* errors;
+    float* final_obs;
+    float* obs;
+    const int* actions;
+    size_t o;  // O
+  };
+  static void step_copy(const Rows& r, int i);  // copy i into its slot and observation rows
+  void publish(int begin, int end);             // slots_[begin, end) into the public arrays
+  std::vector<std::exception_ptr> errors_;      // a copy's exception, rethrown after the loop
 };
 
 }  // namespace orthorl::envs

@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cstdint>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace orthorl {
@@ -43,8 +44,17 @@ class ThreadTeam {
   // f(i) for every i in [0, n), blocks as above; returns when every call has returned.
   template <typename F>
   void run(int n, F&& f) {
+    run_ranges(n, [&f](int begin, int end) {
+      for (int i = begin; i < end; ++i) f(i);
+    });
+  }
+
+  // f(begin, end) once per block [begin, end) of [0, n) (possibly empty), for callers that
+  // finish a block with work of its own, such as publishing the block's results in one go.
+  template <typename F>
+  void run_ranges(int n, F&& f) {
     auto call = [](void* ctx, int begin, int end) {
-      for (int i = begin; i < end; ++i) (*static_cast<F*>(ctx))(i);
+      (*static_cast<std::remove_reference_t<F>*>(ctx))(begin, end);
     };
     run_blocks(n, call, &f);
   }

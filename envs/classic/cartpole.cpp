@@ -87,13 +87,17 @@ StepResult CartPole::step(int action, std::span<float> obs) {
   x_dot = x_dot + kTau * xacc;
   theta = theta + kTau * theta_dot;
   theta_dot = theta_dot + kTau * thetaacc;
-  const std::array<double, 4> ns = {x, x_dot, theta, theta_dot};
 
   // A state set far outside the dynamics' range can overflow: refuse rather than go NaN.
   if (!(std::isfinite(x) && std::isfinite(x_dot) && std::isfinite(theta) &&
         std::isfinite(theta_dot))) [[unlikely]]
-    throw_diverged(ns);
-  s_ = ns;
+    throw_diverged({x, x_dot, theta, theta_dot});
+  // One store per variable: the next step's theta then waits only for this step's theta, not
+  // for x_dot at the end of the longest chain, and the next step's sin and cos start early.
+  s_[0] = x;
+  s_[1] = x_dot;
+  s_[2] = theta;
+  s_[3] = theta_dot;
 
   // Strict thresholds on the float64 state; +1 on every step, the terminating one included.
   StepResult r;
@@ -103,7 +107,12 @@ StepResult CartPole::step(int action, std::span<float> obs) {
   ++t_;
   r.truncated = t_ >= kMaxEpisodeSteps;
   ended_ = r.done();
-  observe(obs);
+  // The observation from the registers, not from s_: loading s_ whole right after the four
+  // stores above would wait for them to reach the cache.
+  obs[0] = float(x);
+  obs[1] = float(x_dot);
+  obs[2] = float(theta);
+  obs[3] = float(theta_dot);
   return r;
 }
 

@@ -2,10 +2,13 @@
 // runs (the spinning hand-over) and after the team has gone to sleep (the futex hand-over).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "tensor/thread_team.hpp"
@@ -30,6 +33,30 @@ TEST_CASE("a ThreadTeam runs every item once, block t = [t n / T, (t + 1) n / T)
         for (int i = lo; i < hi; ++i) CHECK(owner[size_t(i)] == owner[size_t(lo)]);
         if (lo < hi) CHECK((owner[size_t(lo)] == std::this_thread::get_id()) == (t == 0));
       }
+    }
+  }
+}
+
+TEST_CASE("a ThreadTeam's run_ranges calls f once per block, with its edges, block 0 here") {
+  for (int threads : {1, 2, 3}) {
+    ThreadTeam team(threads);
+    for (int n : {0, 1, 5, 64}) {
+      std::mutex m;
+      std::vector<std::pair<int, int>> got;
+      std::vector<std::pair<int, int>> mine;  // the calls made on this thread
+      const std::thread::id caller = std::this_thread::get_id();
+      team.run_ranges(n, [&](int begin, int end) {
+        const std::lock_guard<std::mutex> lock(m);
+        got.emplace_back(begin, end);
+        if (std::this_thread::get_id() == caller) mine.emplace_back(begin, end);
+      });
+      std::vector<std::pair<int, int>> expected;
+      for (int t = 0; t < threads; ++t)
+        expected.emplace_back(int(int64_t(t) * n / threads), int(int64_t(t + 1) * n / threads));
+      std::sort(got.begin(), got.end());
+      CHECK(got == expected);
+      REQUIRE(mine.size() == 1);
+      CHECK(mine[0] == expected[0]);
     }
   }
 }
