@@ -4,11 +4,14 @@
 // of a VectorEnv of 64 copies on T threads (wall-clock time; the speed-up is the ratio of
 // the threads:2 and threads:1 rates). BM_ForkJoin/<how>: one two-thread parallel loop over 64
 // items that each store one int, on OpenMP (`omp parallel for`, libgomp) and on the ThreadTeam
-// VectorEnv steps on: the fixed cost of a parallel vector step.
+// VectorEnv steps on: the fixed cost of a parallel vector step. BM_RoundTrip: one cache-line
+// round trip between two threads, the floor under any fork and join.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "envs/registry.hpp"
@@ -84,6 +87,34 @@ void BM_ForkJoin_team(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ForkJoin_team)->UseRealTime();
+
+// One cache-line round trip between two threads: the caller stores a counter, the other thread
+// sees it and stores it back on a line of its own. A fork and join hands over twice, so this is
+// the least any parallel vector step costs on top of its halves, whatever the thread pool.
+void BM_RoundTrip(benchmark::State& state) {
+  struct alignas(64) Line {
+    std::atomic<int64_t> v{0};
+  };
+  Line ping, pong;
+  std::thread echo([&] {
+    for (int64_t i = 1;; ++i) {
+      int64_t p;
+      while ((p = ping.v.load(std::memory_order_acquire)) >= 0 && p < i) {
+      }
+      if (p < 0) return;  // the end
+      pong.v.store(i, std::memory_order_release);
+    }
+  });
+  int64_t i = 0;
+  for (auto _ : state) {
+    ping.v.store(++i, std::memory_order_release);
+    while (pong.v.load(std::memory_order_acquire) != i) {
+    }
+  }
+  ping.v.store(-1, std::memory_order_release);
+  echo.join();
+}
+BENCHMARK(BM_RoundTrip)->UseRealTime();
 }  // namespace
 
 int main(int argc, char** argv) {
