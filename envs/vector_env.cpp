@@ -62,10 +62,11 @@ void VectorEnv::step(std::span<const int> actions) {
   if (int(actions.size()) != n)
     throw std::invalid_argument("VectorEnv: got " + std::to_string(actions.size()) +
                                 " actions, expected one per copy (" + std::to_string(n) + ")");
+  const Space& space = action_space();  // one virtual call, not one per copy
   for (int i = 0; i < n; ++i)
-    if (!action_space().contains(actions[i]))
+    if (!space.contains(actions[i]))
       throw std::invalid_argument("VectorEnv: action " + std::to_string(actions[i]) + " for copy " +
-                                  std::to_string(i) + " is outside " + action_space().str());
+                                  std::to_string(i) + " is outside " + space.str());
 
   // Each block of copies steps into its slots, then publishes them. The block copies what it
   // needs of *this into its own frame first, so that a team thread reads the caller's memory
