@@ -16,15 +16,33 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   if (num_threads < 0)
     throw std::invalid_argument("VectorEnv: num_threads must be >= 0 (0 = OpenMP's default), got " +
                                 std::to_string(num_threads));
-  // Make the copies and check that they agree on their spaces.
+  team_ = std::make_unique<ThreadTeam>(num_threads > 0 ? num_threads : omp_get_max_threads());
+  // Make the copies in order, each on the thread that will step it, block after block: its
+  // memory then comes from that thread's malloc arena and never shares a cache line with a copy
+  // that another thread steps. Made by one thread, copies and their members land in chunks that
+  // earlier copies' temporaries freed, next to copies of the other block, and two threads
+  // stepping 32 Breakout copies each in lockstep took 4.2 instead of 3.2 us a step (scratch
+  // program, side by side).
+  envs_.resize(size_t(n));
+  const int threads = team_->threads();
+  std::exception_ptr failure;
+  for (int t = 0; t < threads; ++t)
+    team_->run_ranges(n, [&, t](int begin, int end) {
+      if (begin != ThreadTeam::block_begin(t, threads, n) || begin == end) return;
+      try {
+        for (int i = begin; i < end; ++i) envs_[size_t(i)] = make_env();
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    });
+  if (failure) std::rethrow_exception(failure);
+  // Check that the copies agree on their spaces.
   for (int i = 0; i < n; ++i) {
-    envs_.push_back(make_env());
-    if (!envs_.back()) throw std::invalid_argument("VectorEnv: the factory returned no env");
-    if (envs_.back()->observation_space().str() != envs_[0]->observation_space().str() ||
-        envs_.back()->action_space().str() != envs_[0]->action_space().str())
-      throw std::invalid_argument("VectorEnv: copy " + std::to_string(i) + " (" +
-                                  envs_.back()->id() + ") has other spaces than copy 0 (" +
-                                  envs_[0]->id() + ")");
+    if (!envs_[i]) throw std::invalid_argument("VectorEnv: the factory returned no env");
+    if (envs_[i]->observation_space().str() != envs_[0]->observation_space().str() ||
+        envs_[i]->action_space().str() != envs_[0]->action_space().str())
+      throw std::invalid_argument("VectorEnv: copy " + std::to_string(i) + " (" + envs_[i]->id() +
+                                  ") has other spaces than copy 0 (" + envs_[0]->id() + ")");
   }
   obs_size_ = envs_[0]->observation_space().numel();
   obs_.assign(size_t(n) * obs_size_, 0.0f);
@@ -36,7 +54,6 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   episode_length_.assign(n, 0);
   slots_.assign(n, Slot{});
   errors_.assign(n, nullptr);
-  team_ = std::make_unique<ThreadTeam>(num_threads > 0 ? num_threads : omp_get_max_threads());
 }
 
 void VectorEnv::reset(uint64_t seed) {

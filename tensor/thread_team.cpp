@@ -13,9 +13,6 @@ inline void cpu_relax() {
 #endif
 }
 
-// Block t of T over [0, n): [t n / T, (t + 1) n / T).
-inline int block_edge(int t, int threads, int n) { return int(int64_t(t) * n / threads); }
-
 }  // namespace
 
 ThreadTeam::ThreadTeam(int threads) : threads_(threads) {
@@ -44,7 +41,7 @@ void ThreadTeam::run_blocks(int n, BlockFn fn, void* ctx) {
   job_.n = n;
   const uint64_t g = job_.generation.fetch_add(1, std::memory_order_seq_cst) + 1;
   if (sleepers_.load(std::memory_order_seq_cst) > 0) job_.generation.notify_all();
-  fn(ctx, 0, block_edge(1, threads_, n));
+  fn(ctx, 0, block_begin(1, threads_, n));
   // Join: every team thread has finished one block per generation. Spin, and give the core
   // away when a team thread is slow to finish.
   const uint64_t all = g * uint64_t(team);
@@ -76,7 +73,7 @@ void ThreadTeam::work(int t) {
     }
     seen = g;
     if (job_.stop) return;
-    job_.fn(job_.ctx, block_edge(t, threads_, job_.n), block_edge(t + 1, threads_, job_.n));
+    job_.fn(job_.ctx, block_begin(t, threads_, job_.n), block_begin(t + 1, threads_, job_.n));
     finished_.fetch_add(1, std::memory_order_release);
   }
 }

@@ -41,6 +41,8 @@ class ThreadTeam {
   ThreadTeam& operator=(const ThreadTeam&) = delete;
 
   int threads() const { return threads_; }
+  // The first item of block t of [0, n) on `threads` threads: t n / threads.
+  static int block_begin(int t, int threads, int n) { return int(int64_t(t) * n / threads); }
 
   // f(i) for every i in [0, n), blocks as above; returns when every call has returned.
   template <typename F>

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <new>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "countdown_env.hpp"
@@ -190,4 +191,29 @@ TEST_CASE("vector env refuses bad actions before stepping and rethrows a copy's 
   v.env(2).set_state(std::vector<double>{0, 0, 0, 1e200});
   CHECK_THROWS_AS(v.step(a), std::invalid_argument);
   CHECK_THROWS_AS(VectorEnv(0, make_cartpole), std::invalid_argument);
+}
+
+TEST_CASE("vector env makes its copies in order, each on the thread that steps it") {
+  // The factory remembers each env it made and the thread that made it.
+  std::vector<const orthorl::envs::Env*> made;
+  std::vector<std::thread::id> maker;
+  const auto factory = [&]() -> EnvPtr {
+    EnvPtr e = make_cartpole();
+    made.push_back(e.get());
+    maker.push_back(std::this_thread::get_id());
+    return e;
+  };
+  VectorEnv v(5, factory, 2);
+  REQUIRE(made.size() == 5);
+  for (int i = 0; i < 5; ++i) CHECK(&v.env(i) == made[size_t(i)]);
+  // Block 0 (copies 0 and 1) is the caller's, block 1 (copies 2 to 4) the team thread's.
+  for (int i = 0; i < 5; ++i) CHECK((maker[size_t(i)] == std::this_thread::get_id()) == (i < 2));
+  CHECK(maker[2] == maker[4]);
+  // A factory that throws on the team thread throws out of the constructor.
+  int calls = 0;
+  const auto failing = [&calls]() -> EnvPtr {
+    if (++calls == 4) throw std::runtime_error("factory failed on copy 3");
+    return make_cartpole();
+  };
+  CHECK_THROWS_WITH_AS(VectorEnv(5, failing, 2), "factory failed on copy 3", std::runtime_error);
 }
