@@ -85,20 +85,16 @@ void VectorEnv::step(std::span<const int> actions) {
       throw std::invalid_argument("VectorEnv: action " + std::to_string(actions[i]) + " for copy " +
                                   std::to_string(i) + " is outside " + space.str());
 
-  // Each block of copies steps into its slots, then publishes them. The block copies what it
-  // needs of *this into its own frame first, so that a team thread reads the caller's memory
-  // once per step rather than after every copy. Block 0 steps its copies from the top down, the
-  // others bottom up, so that two threads' hardware prefetchers, running ahead of their streams,
-  // never run into the other block's rows and copies across the boundary they share: with both
-  // bottom up, the first third of block 1 ran up to 4 times slower (measured on two threads).
-  const Rows rows{envs_.data(), slots_.data(),  errors_.data(),   final_obs_.data(),
-                  obs_.data(),  actions.data(), size_t(obs_size_)};
-  team_->run_ranges(n, [&rows, this](int begin, int end) {
-    const Rows r = rows;
+  // Each block of copies steps into its slots, then publishes them. Block 0 steps its copies
+  // from the top down, the others bottom up, so that two threads' hardware prefetchers, running
+  // ahead of their streams, never run into the other block's rows and copies across the
+  // boundary they share: with both bottom up, the first third of block 1 ran up to 4 times
+  // slower (measured on two threads).
+  team_->run_ranges(n, [this, actions](int begin, int end) {
     if (begin == 0) {
-      for (int i = end - 1; i >= begin; --i) step_copy(r, i);
+      for (int i = end - 1; i >= begin; --i) step_copy(i, actions[i]);
     } else {
-      for (int i = begin; i < end; ++i) step_copy(r, i);
+      for (int i = begin; i < end; ++i) step_copy(i, actions[i]);
     }
     publish(begin, end);
   });
@@ -112,28 +108,29 @@ void VectorEnv::step(std::span<const int> actions) {
     }
 }
 
-void VectorEnv::step_copy(const Rows& r, int i) {
+void VectorEnv::step_copy(int i, int action) {
   // Copy i steps into its final_obs row, then resets into or copies to its obs row.
-  const std::span<float> fin(r.final_obs + i * r.o, r.o), next(r.obs + i * r.o, r.o);
-  Slot& s = r.slots[i];
+  const size_t o = size_t(obs_size_);
+  const std::span<float> fin(final_obs_.data() + i * o, o), next(obs_.data() + i * o, o);
+  Slot& s = slots_[i];
   try {
-    const StepResult res = r.envs[i]->step(r.actions[i], fin);
-    s.reward = res.reward;
-    s.terminated = res.terminated;
-    s.truncated = res.truncated;
-    s.running_return += res.reward;
+    const StepResult r = envs_[i]->step(action, fin);
+    s.reward = r.reward;
+    s.terminated = r.terminated;
+    s.truncated = r.truncated;
+    s.running_return += r.reward;
     s.running_length += 1;
-    if (res.done()) {
+    if (r.done()) {
       s.episode_return = s.running_return;
       s.episode_length = s.running_length;
       s.running_return = 0.0;
       s.running_length = 0;
-      r.envs[i]->reset(std::nullopt, next);
+      envs_[i]->reset(std::nullopt, next);
     } else {
       std::copy(fin.begin(), fin.end(), next.begin());
     }
   } catch (...) {
-    r.errors[i] = std::current_exception();
+    errors_[i] = std::current_exception();
   }
 }
 

@@ -7,6 +7,7 @@
 // Parallelism: the copies in contiguous blocks on a ThreadTeam (tensor/thread_team.hpp: OpenMP's
 // static schedule without its futex system calls, which cost more than a step of 64 cheap copies),
 // each copy writing only its own slots, so the results are the same bytes at any thread count.
+// Each copy is made (by the factory, in copy order) on the thread that steps it.
 // The thread count is fixed at construction; 0 takes OpenMP's default (OMP_NUM_THREADS).
 //
 // Autoreset mode: SAME_STEP (Gymnasium's AutoresetMode.SAME_STEP). When copy i ends on a step
@@ -90,19 +91,9 @@ class VectorEnv {
     uint8_t terminated = 0, truncated = 0;
   };
   std::vector<Slot> slots_;
-  // Where one step reads and writes, for a block to copy once into its own frame.
-  struct Rows {
-    EnvPtr* envs;
-    Slot* slots;
-    std::exception_ptr* errors;
-    float* final_obs;
-    float* obs;
-    const int* actions;
-    size_t o;  // O
-  };
-  static void step_copy(const Rows& r, int i);  // copy i into its slot and observation rows
-  void publish(int begin, int end);             // slots_[begin, end) into the public arrays
-  std::vector<std::exception_ptr> errors_;      // a copy's exception, rethrown after the loop
+  void step_copy(int i, int action);        // copy i into its slot and observation rows
+  void publish(int begin, int end);         // slots_[begin, end) into the public arrays
+  std::vector<std::exception_ptr> errors_;  // a copy's exception, rethrown after the loop
 };
 
 }  // namespace orthorl::envs
