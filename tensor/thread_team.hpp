@@ -6,9 +6,9 @@
 // measured on a system call costs 1.2 us, and an empty two-thread region over 64 items 3.6 us
 // (bench_envs BM_ForkJoin_openmp), more than 64 CartPole steps. Here the team's threads wait by
 // spinning for a while (kSpinRounds pause instructions) and only then sleep, and a run() wakes
-// sleepers only when there are any, so a fork and join is two cache-line hand-overs: 0.17 to
-// 0.68 us (BM_ForkJoin_team) when the team is busy, as much as one round trip between the two
-// cores costs at the time (BM_RoundTrip: 0.16 to 0.61 us on that VM, within one hour).
+// sleepers only when there are any, so a fork and join is two cache-line hand-overs: 0.15 to
+// 0.74 us (BM_ForkJoin_team) when the team is busy, about one round trip between the two cores
+// at the time (BM_RoundTrip), which on that VM changed within minutes.
 //
 // Schedule: run(n, f) splits [0, n) into threads() contiguous blocks, block t = [t n / T,
 // (t + 1) n / T), as OpenMP's schedule(static); the caller's thread runs block 0. Which thread
