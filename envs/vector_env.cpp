@@ -26,15 +26,22 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   envs_.resize(size_t(n));
   const int threads = team_->threads();
   std::exception_ptr failure;
-  for (int t = 0; t < threads; ++t)
-    team_->run_ranges(n, [&, t](int begin, int end) {
-      if (begin != ThreadTeam::block_begin(t, threads, n) || begin == end) return;
+  for (int t = 0; t < threads; ++t) {
+    // Block t's items are made by whichever thread is handed exactly that block (non-empty
+    // blocks are disjoint, so only one is).
+    const int b = ThreadTeam::block_begin(t, threads, n),
+              e = ThreadTeam::block_begin(t + 1, threads, n);
+    if (b == e) continue;
+    if (failure) break;
+    team_->run_ranges(n, [&, b, e](int begin, int end) {
+      if (begin != b || end != e) return;
       try {
         for (int i = begin; i < end; ++i) envs_[size_t(i)] = make_env();
       } catch (...) {
         failure = std::current_exception();
       }
     });
+  }
   if (failure) std::rethrow_exception(failure);
   // Check that the copies agree on their spaces.
   for (int i = 0; i < n; ++i) {

@@ -209,11 +209,22 @@ TEST_CASE("vector env makes its copies in order, each on the thread that steps i
   // Block 0 (copies 0 and 1) is the caller's, block 1 (copies 2 to 4) the team thread's.
   for (int i = 0; i < 5; ++i) CHECK((maker[size_t(i)] == std::this_thread::get_id()) == (i < 2));
   CHECK(maker[2] == maker[4]);
-  // A factory that throws on the team thread throws out of the constructor.
+  // With more threads than copies some blocks are empty; every copy is still made once.
+  for (int copies : {1, 2}) {
+    made.clear();
+    maker.clear();
+    VectorEnv few(copies, factory, 3);
+    REQUIRE(made.size() == size_t(copies));
+    for (int i = 0; i < copies; ++i) CHECK(&few.env(i) == made[size_t(i)]);
+  }
+  // A factory that throws on the team thread throws out of the constructor, and is not called
+  // again after that.
   int calls = 0;
   const auto failing = [&calls]() -> EnvPtr {
-    if (++calls == 4) throw std::runtime_error("factory failed on copy 3");
+    if (++calls == 2) throw std::runtime_error("factory failed on copy 1");
     return make_cartpole();
   };
-  CHECK_THROWS_WITH_AS(VectorEnv(5, failing, 2), "factory failed on copy 3", std::runtime_error);
+  // (Copy 1 opens block 1 of [0, 1), [1, 3), [3, 5); block 2 is never started.)
+  CHECK_THROWS_WITH_AS(VectorEnv(5, failing, 3), "factory failed on copy 1", std::runtime_error);
+  CHECK(calls == 2);
 }
