@@ -47,6 +47,13 @@ class Rng {
   };
   State state() const { return {{s_[0], s_[1], s_[2], s_[3]}, spare_, has_spare_}; }
   void set_state(const State& st);
+  // The same state as named fields of a checkpoint (tensor/archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("s", s_);
+    ar("spare", spare_);
+    ar("has_spare", has_spare_);
+  }
 
  private:
   uint64_t s_[4];
