@@ -1,6 +1,7 @@
-// One full DQN-shaped update step (bench/dqn_step.hpp) in microseconds for several bottlenecks,
-// its GEMM FLOP count (formula in dqn_step_flops), and its FLOP floor at this CPU's measured
-// single-core fp32 peak (the FMA loop of bench/fma_peak.hpp, run in the same program).
+// The DQN update that `orthorl train` runs (rl::DqnAgent::update: TD targets from the target
+// network, MSE loss, backward, Adam; the cartpole-dqn preset's network) in microseconds for
+// several bottlenecks, its GEMM FLOP count (dqn_step_flops) and its FLOP floor at this CPU's
+// measured single-core fp32 peak (the FMA loop of bench/fma_peak.hpp, run in the same program).
 // Beside each step: the same GEMMs alone through orthorl::gemm on plain matrices, so that the
 // distance from the floor splits into GEMM efficiency and everything else (elementwise ops,
 // tape, Adam).
@@ -12,16 +13,34 @@
 #include <cstdio>
 #include <string>
 
-#include "bench/dqn_step.hpp"
 #include "bench/fma_peak.hpp"
 #include "bench/median_reporter.hpp"
+#include "rl/agents/dqn.hpp"
 #include "tensor/gemm.hpp"
 
 namespace {
 
-using orthorl::bench::DqnStep;
 using orthorl::nn::ProjectionMode;
 using Matrix = orthorl::MatrixRM<float>;
+
+constexpr int kBatch = 128;   // N (the preset's batch_size)
+constexpr int kObs = 4;       // O (CartPole)
+constexpr int kHidden = 128;  // H (the preset's encoder_width)
+constexpr int kActions = 2;   // A
+
+// GEMM FLOPs of one update step (a multiply-add counts as two):
+//   forward  = 2N (O H + H H + [H k] + k A)        ([H k] only when B exists; none: k = H)
+//   backward = 2N (O H + 2 H H + [H k] + 2 k A)    (dW1 only, the observations need no grad;
+//                                                   dW2 and dX2; dZ only, B is fixed;
+//                                                   dW_head and dX_head)
+//   step     = 2 forward (online and target) + backward
+double dqn_step_flops(int k, ProjectionMode mode) {
+  const double n = kBatch, o = kObs, h = kHidden, a = kActions;
+  const double hk = mode == ProjectionMode::kNone ? 0.0 : h * k;
+  const double forward = 2 * n * (o * h + h * h + hk + k * a);
+  const double backward = 2 * n * (o * h + 2 * h * h + hk + 2 * k * a);
+  return 2 * forward + backward;
+}
 
 struct Variant {
   int k;
@@ -32,7 +51,7 @@ constexpr std::array<Variant, 5> kVariants{{{1, ProjectionMode::kFixed},
                                             {2, ProjectionMode::kFixed},
                                             {4, ProjectionMode::kFixed},
                                             {8, ProjectionMode::kFixed},
-                                            {orthorl::bench::kDqnHidden, ProjectionMode::kNone}}};
+                                            {kHidden, ProjectionMode::kNone}}};
 constexpr double kFloorTarget = 1.5;
 
 std::string variant_name(const Variant& v) {
@@ -43,20 +62,32 @@ std::string gemms_name(const Variant& v) {
 }
 
 void add_flop_counter(benchmark::State& state, const Variant& v) {
-  state.SetItemsProcessed(int64_t(state.iterations()) * orthorl::bench::kDqnBatch);
+  state.SetItemsProcessed(int64_t(state.iterations()) * kBatch);
   state.counters["GFLOP/s"] = benchmark::Counter(
-      double(state.iterations()) * orthorl::bench::dqn_step_flops(v.k, v.mode) * 1e-9,
+      double(state.iterations()) * dqn_step_flops(v.k, v.mode) * 1e-9,
       benchmark::Counter::kIsRate);
 }
 
-// One iteration is one update on the same minibatch (the replay sampling is not timed).
+// The agent of the cartpole-dqn preset at this bottleneck.
+orthorl::rl::DqnExperiment preset(const Variant& v) {
+  orthorl::rl::DqnExperiment c;
+  c.network.projection = v.mode;
+  c.network.k = v.k;
+  return c;
+}
+
+// One iteration is one update on the same minibatch (the replay sampling is not timed), drawn
+// from the agent's own buffer after 1000 env steps of the preset's epsilon-greedy play.
 void bm_dqn_step(benchmark::State& state, Variant v) {
-  DqnStep step(v.k, v.mode, 1);
+  orthorl::rl::DqnAgent agent(preset(v), 1);
+  agent.start(1);
+  while (agent.env_steps() < 1000) agent.iterate();
+  orthorl::rl::ReplayBuffer::Batch batch;
   orthorl::Rng rng(2, orthorl::Rng::kStreamAgent);
-  const orthorl::bench::DqnBatch batch = orthorl::bench::random_dqn_batch(rng);
-  for (int i = 0; i < 2; ++i) step.update(batch);  // warm-up: the tape reaches its size
+  agent.buffer().sample(kBatch, rng, batch);
+  for (int i = 0; i < 2; ++i) agent.update(batch);  // warm-up: the tape reaches its size
   for (auto _ : state) {
-    float loss = step.update(batch);
+    double loss = agent.update(batch);
     benchmark::DoNotOptimize(loss);
   }
   add_flop_counter(state, v);
@@ -73,8 +104,8 @@ Matrix uniform_matrix(int rows, int cols, orthorl::Rng& rng) {
 // nothing else: two forwards (target, online), then the backward products (dW1 only; dW2, dX2;
 // dZ when B exists; dW_head, dX_head).
 void bm_dqn_gemms(benchmark::State& state, Variant v) {
-  constexpr int n = orthorl::bench::kDqnBatch, o = orthorl::bench::kDqnObs;
-  constexpr int h = orthorl::bench::kDqnHidden, a = orthorl::bench::kDqnActions;
+  constexpr int n = kBatch, o = kObs;
+  constexpr int h = kHidden, a = kActions;
   const bool projected = v.mode != ProjectionMode::kNone;
   const int k = v.k;
   orthorl::Rng rng(3);
@@ -144,14 +175,13 @@ int main(int argc, char** argv) {
   std::fprintf(out,
                "GEMM FLOPs = 2 fwd + bwd, fwd = 2N(OH + HH + [Hk] + kA), "
                "bwd = 2N(OH + 2HH + [Hk] + 2kA), N=%d O=%d H=%d A=%d\n",
-               orthorl::bench::kDqnBatch, orthorl::bench::kDqnObs, orthorl::bench::kDqnHidden,
-               orthorl::bench::kDqnActions);
+               kBatch, kObs, kHidden, kActions);
   std::fprintf(out, "%-12s %8s %8s %8s %9s %8s %9s %8s\n", "variant", "step us", "MFLOP", "GFLOP/s",
                "floor us", "x floor", "GEMMs us", "x floor");
   for (const Variant& v : kVariants) {
     const double sec = reporter.seconds(variant_name(v)), gemms = reporter.seconds(gemms_name(v));
     if (std::isnan(sec)) continue;  // filtered out
-    const double flops = orthorl::bench::dqn_step_flops(v.k, v.mode);
+    const double flops = dqn_step_flops(v.k, v.mode);
     const double floor = flops / peak;
     std::fprintf(out, "%-12s %8.1f %8.3f %8.1f %9.1f %7.2fx %9.1f %7.2fx  %s\n",
                  variant_name(v).substr(std::string("BM_DqnStep_").size()).c_str(), sec * 1e6,

@@ -3,7 +3,7 @@
 // [0, 100). The Classic Control report bootstraps (10, 1) per variant and (10, 2) overall.
 #include <benchmark/benchmark.h>
 
-#include "rl/statistics.hpp"
+#include "rl/experiments/statistics.hpp"
 #include "tensor/rng.hpp"
 
 namespace {

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""The DQN-shaped update step of bench/dqn_step.hpp in PyTorch, on one CPU thread.
+"""The DQN update that orthorl train runs (rl::DqnAgent::update) in PyTorch, on one CPU thread.
 
 Same shapes and the same operations: MLP 4 -> 128 -> 128 (ReLU after both), a fixed
 orthonormal projection 128 -> k (none: the identity), head k -> 2, batch 128; the target network
 forward on s' under no_grad, y = r + gamma (1 - terminated) max_a' Q_target(s', a'),
-gather of Q(s, a), Huber (smooth L1, delta 1) loss, Adam step. Prints microseconds per step
+gather of Q(s, a), MSE loss (the preset's), Adam step. Prints microseconds per step
 (median of repeated timings after a warm-up), in thread CPU time as Google Benchmark measures
 its CPU column, and in wall time. Optional; never part of the tests.
 
@@ -74,7 +74,7 @@ def make_step(mode, k):
             best_next = target(next_obs).max(dim=1, keepdim=True).values
             y = rewards + GAMMA * (1 - terminated) * best_next
         q_taken = online(obs).gather(1, actions)
-        loss = torch.nn.functional.smooth_l1_loss(q_taken, y)
+        loss = torch.nn.functional.mse_loss(q_taken, y)
         adam.zero_grad(set_to_none=False)
         loss.backward()
         adam.step()

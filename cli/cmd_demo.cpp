@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "cli/commands.hpp"
-#include "rl/sweep.hpp"
+#include "rl/experiments/sweep.hpp"
 
 namespace orthorl::cli {
 

@@ -71,7 +71,7 @@ struct StatsArgs {
 
 void run_stats(StatsArgs a) {
   if (a.policy != "random")
-    throw UsageError("env stats: unknown policy '" + a.policy + "'; accepted: random");
+    throw InputError("env stats: unknown policy '" + a.policy + "'; accepted: random");
   if (!a.actions.empty()) a.env.options.push_back("actions=" + a.actions);
   const envs::EnvPtr env = a.env.make();
   const envs::EpisodeStats s = envs::random_policy_stats(*env, a.episodes, a.seed);
@@ -199,11 +199,11 @@ struct PlayArgs {
 void run_play(const PlayArgs& p) {
   const EnvArgs& a = p.env;
   if (p.frame_ms < 10 || p.frame_ms > 5000)
-    throw UsageError("env play: --frame-ms must be in [10, 5000], got " +
+    throw InputError("env play: --frame-ms must be in [10, 5000], got " +
                      std::to_string(p.frame_ms));
   const envs::EnvPtr env = a.make();
   const auto* game = dynamic_cast<const envs::MinAtarEnv*>(env.get());
-  if (!game) throw UsageError("env play: " + a.id + " is not a MinAtar game");
+  if (!game) throw InputError("env play: " + a.id + " is not a MinAtar game");
   std::vector<float> obs(env->observation_space().numel());
   RawTerminal terminal;
   env->reset(p.seed, obs);

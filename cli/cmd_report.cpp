@@ -1,5 +1,5 @@
 // orthorl report: the table, k_min per env and the plots of a sweep directory.
-// The work lives in rl/report.cpp; this file parses, prints and runs tools/plot_report.py.
+// The work lives in rl/experiments/report.cpp; this file parses, prints and runs tools/plot_report.py.
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "rl/report.hpp"
+#include "rl/experiments/report.hpp"
 
 extern char** environ;
 

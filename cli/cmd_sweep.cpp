@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
-#include "rl/dqn_config.hpp"
-#include "rl/sweep.hpp"
+#include "rl/experiments/sweep.hpp"
+#include "tensor/atomic_file.hpp"
 
 namespace orthorl::cli {
 
@@ -64,10 +64,26 @@ void add_sweep_command(CLI::App& app) {
       return;
     }
     const rl::SweepReport r = rl::run_sweep(a->spec, a->jobs, exe);
-    std::printf("sweep %s: %d runs, %d already finished, %d finished now, %zu failed%s\n",
-                a->spec.out.c_str(), r.total, r.skipped, r.finished, r.failed.size(),
+    std::printf("sweep %s: %d runs, %d already finished, %d finished now, %zu running elsewhere, "
+                "%zu failed%s\n",
+                a->spec.out.c_str(), r.total, r.skipped, r.finished, r.elsewhere.size(),
+                r.failed.size(),
                 r.interrupted ? " (interrupted: rerun the same command to finish)" : "");
-    for (const auto& f : r.failed) std::printf("  failed: %s (see %s/log.txt)\n", f.c_str(), f.c_str());
+    for (const auto& d : r.elsewhere)
+      std::printf("  running elsewhere (its lock is held): %s\n", d.c_str());
+    for (const auto& f : r.failed) {
+      std::printf("  failed: %s; the end of %s/log.txt:\n", f.c_str(), f.c_str());
+      std::string log;
+      try {
+        log = read_file(f + "/log.txt");
+      } catch (const std::exception&) {
+      }
+      // Its last five lines.
+      size_t pos = log.size();
+      for (int n = 0; n < 6 && pos != std::string::npos && pos > 0; ++n) pos = log.rfind('\n', pos - 1);
+      std::printf("%s\n", log.empty() ? "    (empty: the process died before writing anything)"
+                                      : log.substr(pos == std::string::npos ? 0 : pos + 1).c_str());
+    }
     if (!r.failed.empty() || r.interrupted) throw CLI::RuntimeError(1);
   });
 }

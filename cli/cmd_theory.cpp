@@ -45,7 +45,7 @@ void run_theory(const TheoryArgs& a) {
   for (const theory::CheckEntry& e : theory::registry())
     if (a.only.empty() || e.name == a.only) entries.push_back(&e);
   if (entries.empty())
-    throw std::invalid_argument("theory --only: unknown check '" + a.only +
+    throw InputError("theory --only: unknown check '" + a.only +
                                 "'; accepted: " + theory::known_checks());
   // Run them, printing each line as its check finishes.
   int passed = 0, failed = 0;

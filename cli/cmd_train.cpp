@@ -1,13 +1,12 @@
-// orthorl train: one run of an agent from a named preset, with overrides.
+// orthorl train: one run of an agent, from a preset or a config file, with overrides.
 #include <unistd.h>
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
-#include "rl/config.hpp"
-#include "rl/dqn.hpp"
-#include "rl/signals.hpp"
+#include "rl/core/signals.hpp"
+#include "rl/experiments/presets.hpp"
 
 namespace orthorl::cli {
 
@@ -15,75 +14,102 @@ namespace {
 
 // The preset table for --help: every key with its default per preset.
 std::string preset_table() {
-  std::string s = "\nPresets (the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"):\n";
-  for (const auto& name : rl::dqn_preset_names()) {
-    s += "  " + name + ":\n";
-    const nlohmann::json j = rl::dqn_preset(name);
-    for (auto it = j.begin(); it != j.end(); ++it) s += "    " + it.key() + " = " + it.value().dump() + "\n";
+  std::string s = "\nPresets (their agent, the source of their values, every key with its value):\n";
+  for (const auto& p : rl::presets()) {
+    s += "  " + p.name + " (" + p.agent + "; " + p.source + "):\n";
+    for (auto it = p.config.begin(); it != p.config.end(); ++it)
+      s += "    " + it.key() + " = " + it.value().dump() + "\n";
   }
-  return s + "Any key can be overridden with --set key=value.\n";
+  return s + "Any key can be overridden with --set key=value, or in a --config file.\n"
+             "Exit status: 0 finished, 1 the run failed (diverged loss, corrupt checkpoint, I/O),\n"
+             "2 bad input (a flag, a config value, a file), 3 stopped by a signal (checkpoint\n"
+             "written: rerun with --resume).\n";
 }
 
 struct TrainArgs {
-  std::string preset = "cartpole-dqn", projection, init, k, out;
+  std::string preset, config, projection, init, k, out;
   std::vector<std::string> sets;
-  int64_t steps = 0;
-  uint64_t seed = 0;
+  int64_t steps = 0, seed = 0;
   int threads = 0;
-  bool resume = false;
+  bool resume = false, force = false;
 };
 
 }  // namespace
 
-// The resolved config of a train invocation: preset, then the named options, then --set.
-rl::DqnConfig resolve_dqn_config(const std::string& preset, const std::string& projection,
-                                 const std::string& init, const std::string& k, int64_t steps,
-                                 int threads, const std::vector<std::string>& sets) {
-  nlohmann::json j = rl::dqn_preset(preset);
-  if (!projection.empty()) rl::apply_override(j, "projection=" + projection);
-  if (!init.empty()) rl::apply_override(j, "projection_init=" + init);
-  if (!k.empty()) rl::apply_override(j, "k=" + k);
-  if (steps > 0) rl::apply_override(j, "total_timesteps=" + std::to_string(steps));
-  if (threads > 0) rl::apply_override(j, "threads=" + std::to_string(threads));
-  for (const auto& s : sets) rl::apply_override(j, s);
-  rl::DqnConfig c = j.get<rl::DqnConfig>();
-  rl::validate(c);
-  return c;
+// The config request of a train invocation: preset or file, then the named options, then --set.
+rl::ConfigRequest train_request(const CLI::App& sub, const TrainArgs& a) {
+  rl::ConfigRequest r{a.preset, a.config, {}};
+  if (!a.projection.empty()) r.overrides.push_back("projection=" + a.projection);
+  if (!a.init.empty()) r.overrides.push_back("projection_init=" + a.init);
+  if (a.k == "none") {
+    if (!a.projection.empty() && a.projection != "none")
+      throw InputError("--k none is the baseline, but --projection is " + a.projection +
+                       "; accepted: --k none alone, or --projection P --k N");
+    r.overrides.push_back("projection=none");
+  } else if (!a.k.empty()) {
+    if (a.projection == "none")
+      throw InputError("--k " + a.k + " with --projection none: the baseline has no bottleneck "
+                       "(k is the encoder width); drop --k, or choose a projection");
+    r.overrides.push_back("k=" + a.k);
+  }
+  if (sub.count("--steps")) {
+    if (a.steps < 1)
+      throw InputError("--steps " + std::to_string(a.steps) + "; accepted: an integer >= 1");
+    r.overrides.push_back("total_timesteps=" + std::to_string(a.steps));
+  }
+  if (sub.count("--threads")) {
+    if (a.threads < 1)
+      throw InputError("--threads " + std::to_string(a.threads) + "; accepted: an integer >= 1");
+    r.overrides.push_back("threads=" + std::to_string(a.threads));
+  }
+  r.overrides.insert(r.overrides.end(), a.sets.begin(), a.sets.end());
+  return r;
 }
 
 void add_train_command(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
-  CLI::App* sub = app.add_subcommand("train", "Train one agent (DQN) from a preset");
-  sub->add_option("--preset", args->preset, "Named preset (see below)")->capture_default_str();
+  CLI::App* sub = app.add_subcommand("train", "Train one agent from a preset or a config file");
+  sub->add_option("--preset", args->preset, "Named preset (see below; default cartpole-dqn)");
+  sub->add_option("--config", args->config,
+                  "A run's config.json (reruns it), or a JSON object of overrides");
   sub->add_option("--projection", args->projection, "none, fixed, trainable or gaussian");
   sub->add_option("--init", args->init, "Orthonormal init of B: qr, svd or polar");
-  sub->add_option("--k", args->k, "Bottleneck dimension");
-  sub->add_option("--seed", args->seed, "Run seed")->capture_default_str();
+  sub->add_option("--k", args->k, "Bottleneck dimension, or none for the baseline");
+  sub->add_option("--seed", args->seed, "Run seed (default 0, or the seed of --config's run)");
   sub->add_option("--steps", args->steps, "Total env steps (overrides total_timesteps)");
-  sub->add_option("--threads", args->threads, "threads that step the vector env");
+  sub->add_option("--threads", args->threads, "Threads that step the vector envs");
   sub->add_option("--set", args->sets, "Override any preset key: --set key=value");
   sub->add_option("--out", args->out, "Run directory")->required();
   sub->add_flag("--resume", args->resume, "Continue from the run directory's checkpoint");
+  sub->add_flag("--force", args->force, "Discard a run already in the run directory");
   sub->footer(preset_table());
-  sub->callback([args] {
-    const rl::DqnConfig c = resolve_dqn_config(args->preset, args->projection, args->init,
-                                               args->k, args->steps, args->threads, args->sets);
+  sub->callback([sub, args] {
+    if (args->resume && args->force)
+      throw InputError("--resume and --force contradict each other; give one");
+    const rl::ResolvedConfig c = resolve_config(train_request(*sub, *args));
+    if (sub->count("--seed") && args->seed < 0)
+      throw InputError("--seed " + std::to_string(args->seed) + "; accepted: an integer >= 0");
+    const uint64_t seed = sub->count("--seed") ? uint64_t(args->seed) : c.seed.value_or(0);
     rl::install_stop_handlers();
     rl::TrainOptions opt;
     opt.out_dir = args->out;
     opt.resume = args->resume;
+    opt.force = args->force;
     opt.progress = ::isatty(2);
-    const rl::TrainResult r = rl::train_dqn(c, args->seed, opt);
+    const rl::TrainResult r = rl::find_agent(c.agent).train(c.config, seed, opt);
     if (r.status != "finished") {
       std::fprintf(stderr,
                    "orthorl: stopped by signal %d at env step %lld; checkpoint written to %s; "
                    "rerun with --resume to continue\n",
                    rl::stop_signal(), (long long)r.env_steps, args->out.c_str());
-      throw CLI::RuntimeError(3);
+      throw CLI::RuntimeError(kExitStopped);
     }
-    std::printf("%s %s seed %llu: final eval return %.2f after %lld steps in %.1f s\n",
-                c.env.c_str(), c.projection == "none" ? "none" : (c.projection + " k=" + std::to_string(c.k)).c_str(),
-                (unsigned long long)args->seed, r.final_eval_return, (long long)r.env_steps,
+    const std::string projection = c.config.at("projection").get<std::string>();
+    const std::string variant =
+        projection == "none" ? "none" : projection + " k=" + c.config.at("k").dump();
+    std::printf("%s %s %s seed %llu: final eval return %.2f after %lld steps in %.1f s\n",
+                c.config.at("env").get<std::string>().c_str(), c.agent.c_str(), variant.c_str(),
+                (unsigned long long)seed, r.final_eval_return, (long long)r.env_steps,
                 r.wall_seconds);
   });
 }

@@ -6,12 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace orthorl::cli {
+#include "tensor/error.hpp"
 
-// Bad input from the user: main prints the message as one sentence and exits with status 2.
-struct UsageError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
+namespace orthorl::cli {
 
 void add_env_command(CLI::App& app);     // cmd_env.cpp
 void add_theory_command(CLI::App& app);  // cmd_theory.cpp

@@ -7,6 +7,6 @@ add_library(orthorl_nn
   mlp.cpp
   ortho_projection.cpp
   optim.cpp
-  checkpoint.cpp)
+ )
 add_library(orthorl::nn ALIAS orthorl_nn)
 target_link_libraries(orthorl_nn PUBLIC orthorl::autograd)

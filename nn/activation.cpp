@@ -1,6 +1,7 @@
 #include "nn/activation.hpp"
 
 #include "autograd/ops.hpp"
+#include "tensor/error.hpp"
 
 namespace orthorl::nn {
 
@@ -8,7 +9,7 @@ Activation parse_activation(const std::string& name) {
   if (name == "relu") return Activation::kReLU;
   if (name == "tanh") return Activation::kTanh;
   if (name == "identity") return Activation::kIdentity;
-  throw std::invalid_argument("unknown activation '" + name +
+  throw InputError("unknown activation '" + name +
                               "'; accepted: relu, tanh, identity");
 }
 

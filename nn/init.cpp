@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "tensor/linalg.hpp"
+#include "tensor/error.hpp"
 
 namespace orthorl::nn {
 
@@ -27,7 +28,7 @@ Init parse_init(const std::string& name) {
   if (name == "lecun_normal") return Init::kLecunNormal;
   if (name == "torch_default") return Init::kTorchDefault;
   if (name == "zeros") return Init::kZeros;
-  throw std::invalid_argument("unknown init '" + name +
+  throw InputError("unknown init '" + name +
                               "'; accepted: orthogonal, xavier_uniform, lecun_normal, "
                               "torch_default, zeros");
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tensor/archive.hpp"
+
 namespace orthorl::nn {
 
 template <typename T>
@@ -78,6 +80,15 @@ double LinearSchedule::operator()(int64_t step) const {
   if (duration <= 0 || step >= duration) return end;
   const double frac = std::min(1.0, double(step) / double(duration));
   return start + (end - start) * frac;
+}
+
+template <typename T>
+void AdamT<T>::archive(Archive& ar) {
+  ar("t", t);
+  for (size_t i = 0; i < params.size(); ++i) {
+    ar("m" + std::to_string(i), m[i]);  // trainable parameter i's first moment
+    ar("v" + std::to_string(i), v[i]);
+  }
 }
 
 template double clip_grad_norm<float>(const std::vector<ParamT<float>*>&, double);

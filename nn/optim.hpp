@@ -6,6 +6,10 @@
 
 #include "nn/param.hpp"
 
+namespace orthorl {
+class Archive;
+}
+
 namespace orthorl::nn {
 
 // Collects pointers to every parameter of a module (trainable or not), in visiting order.
@@ -62,6 +66,8 @@ struct AdamT {
   AdamT(std::vector<ParamT<T>*> p, AdamConfig c);
   void step();
   void set_lr(double lr) { cfg.lr = lr; }
+  // The step count and the moments, as checkpoint fields (tensor/archive.hpp).
+  void archive(Archive& ar);
 };
 
 using Sgd = SgdT<float>;

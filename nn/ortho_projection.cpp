@@ -4,6 +4,7 @@
 
 #include "autograd/ops.hpp"
 #include "tensor/linalg.hpp"
+#include "tensor/error.hpp"
 
 namespace orthorl::nn {
 
@@ -12,7 +13,7 @@ ProjectionMode parse_projection_mode(const std::string& name) {
   if (name == "fixed") return ProjectionMode::kFixed;
   if (name == "trainable") return ProjectionMode::kTrainable;
   if (name == "gaussian") return ProjectionMode::kGaussian;
-  throw std::invalid_argument("unknown projection mode '" + name +
+  throw InputError("unknown projection mode '" + name +
                               "'; accepted: none, fixed, trainable, gaussian");
 }
 
@@ -20,7 +21,7 @@ ProjectionInit parse_projection_init(const std::string& name) {
   if (name == "qr") return ProjectionInit::kQr;
   if (name == "svd") return ProjectionInit::kSvd;
   if (name == "polar") return ProjectionInit::kPolar;
-  throw std::invalid_argument("unknown projection init '" + name + "'; accepted: qr, svd, polar");
+  throw InputError("unknown projection init '" + name + "'; accepted: qr, svd, polar");
 }
 
 std::string to_string(ProjectionMode m) {

@@ -1,15 +1,13 @@
-add_library(orthorl_rl statistics.cpp effective_rank.cpp report.cpp
-  config.cpp
-  dqn_config.cpp
-  replay_buffer.cpp
-  q_network.cpp
-  run_writer.cpp
-  signals.cpp
-  build_info.cpp
-  dqn.cpp
-  sweep.cpp)
+# One library in three layers: core/ (the run machinery every agent shares), agents/ (one
+# algorithm per file), experiments/ (presets, sweeps, statistics, reports).
+add_library(orthorl_rl
+  core/build_info.cpp core/config.cpp core/effective_rank.cpp core/evaluator.cpp
+  core/network.cpp core/overrides.cpp core/run.cpp core/run_lock.cpp core/run_writer.cpp
+  core/signals.cpp
+  agents/dqn.cpp agents/dqn_config.cpp agents/replay_buffer.cpp
+  experiments/presets.cpp experiments/report.cpp experiments/statistics.cpp experiments/sweep.cpp)
 add_library(orthorl::rl ALIAS orthorl_rl)
 target_link_libraries(orthorl_rl PUBLIC orthorl::nn orthorl::envs nlohmann_json::nlohmann_json)
-# What built this binary, recorded in every config.json (rl/build_info.cpp).
-set_source_files_properties(build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+# What built this binary, recorded in every config.json (rl/core/build_info.cpp).
+set_source_files_properties(core/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "ORTHORL_BUILD_GIT_COMMIT=\"${ORTHORL_GIT_COMMIT}\";ORTHORL_BUILD_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";ORTHORL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";ORTHORL_BUILD_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}\"")

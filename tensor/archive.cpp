@@ -1,5 +1,7 @@
 #include "tensor/archive.hpp"
 
+#include <algorithm>
+
 #include "tensor/atomic_file.hpp"
 
 namespace orthorl {
@@ -78,6 +80,41 @@ void Archive::expect_end() const {
   if (reading_ && pos_ != payload_.size())
     throw RunError(origin_ + ": " + std::to_string(payload_.size() - pos_) +
                    " bytes are left after the last field (written by another version?)");
+}
+
+std::vector<std::pair<std::string, std::string>> Archive::entries() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  Archive walk = *this;
+  walk.pos_ = 0;
+  while (walk.pos_ < walk.payload_.size()) {
+    uint16_t len = 0;
+    walk.take(&len, sizeof len, "?");
+    std::string name(len, '\0');
+    walk.take(name.data(), len, "?");
+    uint8_t kind = 0, size = 0;
+    walk.take(&kind, 1, name);
+    walk.take(&size, 1, name);
+    const size_t start = walk.pos_;
+    uint64_t count = 1;
+    if (kind == uint8_t(Kind::kBytes) || kind == uint8_t(Kind::kVector)) {
+      walk.take(&count, sizeof count, name);
+    } else if (kind == uint8_t(Kind::kTensor)) {
+      uint8_t rank = 0;
+      walk.take(&rank, 1, name);
+      for (int i = 0; i < rank; ++i) {
+        uint32_t d = 0;
+        walk.take(&d, sizeof d, name);
+        count *= d;
+      }
+    } else if (kind != uint8_t(Kind::kScalar)) {
+      walk.fail(name, "unknown kind " + std::to_string(kind));
+    }
+    if (count > (walk.payload_.size() - walk.pos_) / std::max<uint8_t>(size, 1))
+      walk.fail(name, "the payload ends inside this field");
+    walk.pos_ += size_t(count) * size;
+    out.emplace_back(name, walk.payload_.substr(start, walk.pos_ - start));
+  }
+  return out;
 }
 
 std::string Archive::path(std::string_view name) const { return prefix_ + std::string(name); }

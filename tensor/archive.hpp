@@ -26,6 +26,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "tensor/error.hpp"
@@ -60,6 +61,10 @@ class Archive {
   std::string bytes() const;
   void save(const std::string& path) const;  // atomically (tensor/atomic_file.hpp)
   void expect_end() const;
+
+  // Reader: every field's path and the bytes of its value, in order (for tests and tools that
+  // compare two checkpoints field by field).
+  std::vector<std::pair<std::string, std::string>> entries() const;
 
   // Throws RunError "origin: field 'path': what".
   [[noreturn]] void fail(std::string_view name, const std::string& what) const;

@@ -21,6 +21,12 @@ struct RunError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Throws InputError with msg when cond is false: checks of what a user wrote or pointed at.
+#define ORTHORL_CHECK_INPUT(cond, msg)                          \
+  do {                                                          \
+    if (!(cond)) throw ::orthorl::InputError(std::string() + msg); \
+  } while (0)
+
 // Exit statuses of the orthorl command.
 inline constexpr int kExitFailed = 1;
 inline constexpr int kExitBadInput = 2;

@@ -22,14 +22,14 @@ Mat<T> thin_qr_q(const Mat<T>& a) {
 template <typename T>
 Svd<T> thin_svd(const Mat<T>& a) {
   using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
-  Eigen::BDCSVD<ColMat> svd(ColMat(a), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::JacobiSVD<ColMat> svd(ColMat(a), Eigen::ComputeThinU | Eigen::ComputeThinV);
   return {Mat<T>(svd.matrixU()), svd.singularValues(), Mat<T>(svd.matrixV())};
 }
 
 template <typename T>
 Vec<T> singular_values(const Mat<T>& a) {
   using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
-  Eigen::BDCSVD<ColMat> svd{ColMat(a)};
+  Eigen::JacobiSVD<ColMat> svd{ColMat(a)};
   return svd.singularValues();
 }
 
@@ -43,6 +43,15 @@ SymEig<T> sym_eig(const Mat<T>& a) {
 }
 
 template <typename T>
+Vec<T> sym_eigenvalues(const Mat<T>& a) {
+  ORTHORL_CHECK(a.rows() == a.cols(), "sym_eigenvalues: matrix (" + std::to_string(a.rows()) +
+                                          "," + std::to_string(a.cols()) + ") is not square");
+  using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  Eigen::SelfAdjointEigenSolver<ColMat> es(ColMat(a), Eigen::EigenvaluesOnly);
+  return es.eigenvalues();
+}
+
+template <typename T>
 T orthonormality_error(const Mat<T>& a) {
   Mat<T> g = a.transpose() * a;
   g -= Mat<T>::Identity(a.cols(), a.cols());
@@ -53,6 +62,7 @@ T orthonormality_error(const Mat<T>& a) {
   template Mat<T> thin_qr_q<T>(const Mat<T>&);     \
   template Svd<T> thin_svd<T>(const Mat<T>&);      \
   template Vec<T> singular_values<T>(const Mat<T>&); \
+  template Vec<T> sym_eigenvalues<T>(const Mat<T>&); \
   template SymEig<T> sym_eig<T>(const Mat<T>&);    \
   template T orthonormality_error<T>(const Mat<T>&);
 ORTHORL_INSTANTIATE(float)

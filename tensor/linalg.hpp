@@ -28,7 +28,8 @@ struct Svd {
 template <typename T>
 Svd<T> thin_svd(const Mat<T>& a);
 
-// Singular values of A in descending order.
+// Singular values of A in descending order. (Both SVDs are Eigen's JacobiSVD: Eigen 3.4's
+// BDCSVD indexes out of range in its deflation step on some inputs.)
 template <typename T>
 Vec<T> singular_values(const Mat<T>& a);
 
@@ -40,6 +41,10 @@ struct SymEig {
 };
 template <typename T>
 SymEig<T> sym_eig(const Mat<T>& a);
+
+// Eigenvalues alone of a symmetric A, ascending.
+template <typename T>
+Vec<T> sym_eigenvalues(const Mat<T>& a);
 
 // Largest absolute entry of A^T A - I: how far the columns of A are from orthonormal.
 template <typename T>

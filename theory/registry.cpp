@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "tensor/error.hpp"
+
 #include "theory/equivalence.hpp"
 #include "theory/gaussian_basis.hpp"
 #include "theory/initializers.hpp"
@@ -47,7 +49,7 @@ std::vector<Check> run_all() {
 Check run(const std::string& name) {
   for (const CheckEntry& e : registry())
     if (e.name == name) return e.run();
-  throw std::invalid_argument("unknown theory check '" + name + "'; accepted: " + known_checks());
+  throw InputError("unknown theory check '" + name + "'; accepted: " + known_checks());
 }
 
 }  // namespace orthorl::theory

@@ -14,7 +14,6 @@
 #include <sstream>
 #include <thread>
 
-#include "nn/checkpoint.hpp"
 #include "../rl/run_compare.hpp"
 #include "tensor/atomic_file.hpp"
 
@@ -138,16 +137,108 @@ TEST_CASE("bad input stops with one sentence and status 2") {
   CHECK(run({"train", "--projection", "frozen", "--out", out}, log) == 2);
   CHECK(run({"train", "--set", "env=Pong-v5", "--out", out}, log) == 2);
   CHECK(run({"train", "--out", out, "--resume"}, log) == 2);
+  CHECK(run({"train", "--steps", "0", "--out", out}, log) == 2);
+  CHECK(run({"train", "--steps", "-5", "--out", out}, log) == 2);
+  CHECK(run({"train", "--seed", "-1", "--out", out}, log) == 2);
+  CHECK(run({"train", "--projection", "none", "--k", "5", "--out", out}, log) == 2);
+  CHECK(run({"train", "--threads", "0", "--out", out}, log) == 2);
+  CHECK(run({"train", "--resume", "--force", "--out", out}, log) == 2);
+  CHECK(run({"train", "--config", out + "/missing.json", "--out", out}, log) == 2);
   CHECK(run({"report", out + "/nothing-here"}, log) == 2);
   CHECK(run({"frobnicate"}, log) == 2);
-  // A corrupt checkpoint is refused, and the file is left as it was.
-  fs::create_directories(out + "/checkpoint");
-  orthorl::atomic_write_file(out + "/checkpoint/state.ckpt", "ORTHORL garbage");
-  CHECK(run({"train", "--steps", "2000", "--out", out, "--resume"}, log) == 2);
-  CHECK(read_file(out + "/checkpoint/state.ckpt") == "ORTHORL garbage");
   const std::string text = read_file(log);
   CHECK(text.find("unknown preset 'pong-dqn'") != std::string::npos);
   CHECK(text.find("k = 200") != std::string::npos);
   CHECK(text.find("unknown config key 'learning_rate'") != std::string::npos);
+  CHECK(text.find("--steps 0; accepted: an integer >= 1") != std::string::npos);
+  CHECK(text.find("--steps -5; accepted") != std::string::npos);
+  CHECK(text.find("--seed -1; accepted: an integer >= 0") != std::string::npos);
+  CHECK(text.find("the baseline has no bottleneck") != std::string::npos);
+}
+
+TEST_CASE("a run that fails for another reason exits 1 and loses nothing") {
+  const std::string out = tmpdir("failed");
+  const std::string log = out + ".log";
+  fs::remove(log);
+  // A corrupt checkpoint is refused, and the file is left as it was.
+  fs::create_directories(out + "/checkpoint");
+  orthorl::atomic_write_file(out + "/checkpoint/state.ckpt", "ORTHORL garbage");
+  CHECK(run({"train", "--steps", "2000", "--out", out, "--resume"}, log) == 1);
+  CHECK(read_file(out + "/checkpoint/state.ckpt") == "ORTHORL garbage");
+  // A diverging loss.
+  const std::string nan = tmpdir("diverged");
+  CHECK(run({"train", "--steps", "3000", "--set", "learning_starts=500", "--set", "lr=1e30",
+             "--out", nan},
+            log) == 1);
+  const std::string text = read_file(log);
   CHECK(text.find("not an orthorl checkpoint") != std::string::npos);
+  CHECK(text.find("the TD loss is") != std::string::npos);
+}
+
+TEST_CASE("a directory that holds a run is refused unless --resume or --force is given") {
+  const std::string out = tmpdir("existing");
+  const std::string log = out + ".log";
+  auto args = train_args(out, "3000");
+  REQUIRE(run(args) == 0);
+  const std::string before = read_file(out + "/metrics.csv");
+  const std::string before_without_wall = metrics_without_wall(out);
+  CHECK(run(args, log) == 2);
+  CHECK(read_file(log).find("already holds a run") != std::string::npos);
+  CHECK(read_file(log).find("--resume") != std::string::npos);
+  CHECK(read_file(out + "/metrics.csv") == before);
+  args.push_back("--force");
+  CHECK(run(args) == 0);
+  CHECK(read_file(log).find("--force") != std::string::npos);
+  CHECK(metrics_without_wall(out) == before_without_wall);
+}
+
+TEST_CASE("train --config RUN/config.json reruns the run with the same bytes") {
+  const std::string first = tmpdir("config_first"), again = tmpdir("config_again");
+  REQUIRE(run(train_args(first, "4000")) == 0);
+  REQUIRE(run({"train", "--config", first + "/config.json", "--out", again}) == 0);
+  CHECK(metrics_without_wall(first) == metrics_without_wall(again));
+  CHECK(read_file(first + "/eval_episodes.csv") == read_file(again + "/eval_episodes.csv"));
+  const auto a = nlohmann::json::parse(read_file(first + "/config.json"));
+  const auto b = nlohmann::json::parse(read_file(again + "/config.json"));
+  CHECK(a.at("config") == b.at("config"));
+  CHECK(a.at("seed") == b.at("seed"));
+}
+
+TEST_CASE("the baseline config that crashed the effective rank trains to its end") {
+  // Eigen 3.4's BDCSVD indexed out of range on the 61st evaluation's features of this run.
+  const std::string out = tmpdir("rank_crash");
+  CHECK(run({"train", "--preset", "cartpole-dqn", "--projection", "none", "--seed", "1",
+             "--steps", "30000", "--out", out}) == 0);
+  CHECK(fs::exists(out + "/summary.json"));
+}
+
+TEST_CASE("two sweeps on one directory never train one run twice") {
+  const std::string out = tmpdir("two_sweeps");
+  const std::vector<std::string> sweep = {
+      "sweep", "--preset", "cartpole-dqn", "--k", "none,2", "--seeds", "1", "--steps", "6000",
+      "--set", "learning_starts=500", "--set", "num_evals=3", "--set", "test_envs=4",
+      "--jobs", "1", "--out", out};
+  const pid_t a = start(sweep, out + ".a.log");
+  const pid_t b = start(sweep, out + ".b.log");
+  CHECK(wait_exit(a) == 0);
+  CHECK(wait_exit(b) == 0);
+  const std::string logs = read_file(out + ".a.log") + read_file(out + ".b.log");
+  CHECK(logs.find("failed:") == std::string::npos);
+  for (const char* v : {"none", "fixed-k2"}) {
+    const std::string dir = out + "/CartPole-v1/" + v + "/seed0";
+    CHECK(nlohmann::json::parse(read_file(dir + "/summary.json"))["status"] == "finished");
+    // One process wrote it: its log holds one run's final line.
+    const std::string run_log = read_file(dir + "/log.txt");
+    CHECK(run_log.find("final eval return") == run_log.rfind("final eval return"));
+  }
+}
+
+TEST_CASE("a sweep whose grid cannot run is refused before any run starts") {
+  const std::string out = tmpdir("bad_grid");
+  const std::string log = out + ".log";
+  CHECK(run({"sweep", "--preset", "cartpole-dqn", "--k", "2", "--seeds", "1", "--projection",
+             "fixed,gaussian", "--out", out},
+            log) == 2);
+  CHECK(read_file(log).find("accepted: none, fixed, trainable, gaussian") != std::string::npos);
+  CHECK(!fs::exists(out + "/CartPole-v1"));
 }

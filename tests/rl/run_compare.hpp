@@ -4,7 +4,7 @@
 #include <sstream>
 #include <string>
 
-#include "nn/checkpoint.hpp"
+#include "tensor/archive.hpp"
 #include "tensor/atomic_file.hpp"
 
 namespace orthorl::testing {
@@ -22,13 +22,16 @@ inline std::string metrics_without_wall(const std::string& dir) {
   return out.str();
 }
 
-// Every checkpoint entry but those holding wall-clock time (counters, writer), as bytes.
+// Every checkpoint field but those holding wall-clock time (and the config, which records the
+// thread count), as one string of names and bytes.
 inline std::string state_without_wall(const std::string& dir) {
-  const auto ck = nn::Checkpoint::load(dir + "/checkpoint/state.ckpt");
-  nn::Checkpoint rest;
-  for (const auto& name : ck.names())
-    if (name != "counters" && name != "writer") rest.put(name, ck.entry(name));
-  return rest.serialize();
+  const Archive ck = Archive::load(dir + "/checkpoint/state.ckpt");
+  std::string out;
+  for (const auto& [name, bytes] : ck.entries())
+    if (name != "config" && name != "wall" && name != "last_row_wall" &&
+        name.rfind("writer/", 0) != 0)
+      out += name + "=" + bytes + "\n";
+  return out;
 }
 
 }  // namespace orthorl::testing

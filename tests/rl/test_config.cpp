@@ -1,109 +1,171 @@
 #include <doctest/doctest.h>
 
-#include "rl/config.hpp"
-#include "rl/dqn_config.hpp"
-#include "rl/replay_buffer.hpp"
+#include <filesystem>
+
+#include "rl/agents/dqn_config.hpp"
+#include "rl/core/overrides.hpp"
+#include "rl/experiments/presets.hpp"
+#include "tensor/atomic_file.hpp"
 
 using namespace orthorl;
 using namespace orthorl::rl;
 
+namespace {
+std::string temp_file(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("orthorl_config_" + name);
+  atomic_write_file(p.string(), text);
+  return p.string();
+}
+}  // namespace
+
 TEST_CASE("presets hold exactly the paper's Classic Control DQN table") {
-  for (const auto& name : dqn_preset_names()) {
-    const DqnConfig c = dqn_preset(name);
-    CHECK(c.total_timesteps == 500000);
-    CHECK(c.num_envs == 10);
-    CHECK(c.gamma == 0.99);
-    CHECK(c.lr == 2.5e-4);
-    CHECK(!c.lr_linear_decay);
-    CHECK(c.buffer_size == 10000);
-    CHECK(c.batch_size == 128);
-    CHECK(c.learning_starts == 10000);
-    CHECK(c.training_interval == 10);
-    CHECK(c.target_update_interval == 500);
-    CHECK(c.tau == 1.0);
-    CHECK(c.epsilon_start == 1.0);
-    CHECK(c.epsilon_final == 0.05);
-    CHECK(c.epsilon_anneal_time == 250000);
-    CHECK(c.encoder_width == 128);
-    CHECK(c.head_hidden_layers == 0);
-    CHECK(c.head_width == 64);
-    CHECK(c.activation == "relu");
-    CHECK(c.test_envs == 128);
-    CHECK(c.num_evals == 100);
-    CHECK(c.test_epsilon == 0.0);
+  for (const char* name : {"cartpole-dqn", "acrobot-dqn"}) {
+    const Preset& p = find_preset(name);
+    CHECK(p.agent == "dqn");
+    const DqnExperiment c = DqnExperiment::from_json(p.config);
+    CHECK(c.run.total_timesteps == 500000);
+    CHECK(c.run.num_envs == 10);
+    CHECK(c.algo.gamma == 0.99);
+    CHECK(c.algo.lr == 2.5e-4);
+    CHECK(!c.algo.lr_linear_decay);
+    CHECK(c.algo.buffer_size == 10000);
+    CHECK(c.algo.batch_size == 128);
+    CHECK(c.algo.learning_starts == 10000);
+    CHECK(c.algo.training_interval == 10);
+    CHECK(c.algo.target_update_interval == 500);
+    CHECK(c.algo.tau == 1.0);
+    CHECK(c.algo.epsilon_start == 1.0);
+    CHECK(c.algo.epsilon_final == 0.05);
+    CHECK(c.algo.epsilon_anneal_time == 250000);
+    CHECK(c.algo.loss == TdLoss::kMse);
+    CHECK(c.network.encoder_width == 128);
+    CHECK(c.network.head_hidden_layers == 0);
+    CHECK(c.network.head_width == 64);
+    CHECK(c.network.activation == nn::Activation::kReLU);
+    CHECK(c.network.projection == nn::ProjectionMode::kFixed);
+    CHECK(c.run.test_envs == 128);
+    CHECK(c.run.num_evals == 100);
+    CHECK(c.run.test_epsilon == 0.0);
   }
-  CHECK(dqn_preset("cartpole-dqn").env == "CartPole-v1");
-  CHECK(dqn_preset("acrobot-dqn").env == "Acrobot-v1");
-  CHECK_THROWS_WITH_AS(dqn_preset("pong-dqn"), doctest::Contains("accepted: cartpole-dqn"),
-                       std::invalid_argument);
+  CHECK(find_preset("cartpole-dqn").config.at("env") == "CartPole-v1");
+  CHECK(find_preset("acrobot-dqn").config.at("env") == "Acrobot-v1");
+  CHECK_THROWS_WITH_AS(find_preset("pong-dqn"), doctest::Contains("accepted: cartpole-dqn"),
+                       InputError);
+}
+
+TEST_CASE("the flat JSON form keeps every key name of earlier config.json files") {
+  const nlohmann::json j = DqnExperiment{}.to_json();
+  for (const char* key :
+       {"env", "total_timesteps", "num_envs", "gamma", "lr", "lr_linear_decay", "buffer_size",
+        "batch_size", "learning_starts", "training_interval", "target_update_interval", "tau",
+        "epsilon_start", "epsilon_final", "epsilon_anneal_time", "encoder_layers",
+        "encoder_width", "head_hidden_layers", "head_width", "activation", "init", "projection",
+        "k", "projection_init", "projection_layer_norm", "loss", "max_grad_norm", "test_envs",
+        "num_evals", "test_epsilon", "checkpoint_every_evals", "threads", "env_options"}) {
+    CAPTURE(key);
+    CHECK(j.contains(key));
+  }
+  CHECK(j.size() == 33);
+  CHECK(j.at("init") == "lecun_normal");
+  CHECK(DqnExperiment::from_json(j).to_json() == j);
 }
 
 TEST_CASE("overrides are checked against the preset's keys and types") {
-  nlohmann::json j = DqnConfig{};
+  nlohmann::json j = DqnExperiment{}.to_json();
   apply_override(j, "lr=1e-3");
   apply_override(j, "k=4");
   apply_override(j, "total_timesteps=5e4");
   apply_override(j, "lr_linear_decay=true");
   apply_override(j, "projection=gaussian");
-  const DqnConfig c = j.get<DqnConfig>();
-  CHECK(c.lr == 1e-3);
-  CHECK(c.k == 4);
-  CHECK(c.total_timesteps == 50000);
-  CHECK(c.lr_linear_decay);
-  CHECK(c.projection == "gaussian");
-  CHECK_THROWS_WITH_AS(apply_override(j, "learning_rate=1"), doctest::Contains("unknown config key 'learning_rate'"),
-                       std::invalid_argument);
+  const DqnExperiment c = DqnExperiment::from_json(j);
+  CHECK(c.algo.lr == 1e-3);
+  CHECK(c.network.k == 4);
+  CHECK(c.run.total_timesteps == 50000);
+  CHECK(c.algo.lr_linear_decay);
+  CHECK(c.network.projection == nn::ProjectionMode::kGaussian);
+  CHECK_THROWS_WITH_AS(apply_override(j, "learning_rate=1"),
+                       doctest::Contains("unknown config key 'learning_rate'"), InputError);
   CHECK_THROWS_WITH_AS(apply_override(j, "k=two"), doctest::Contains("takes an integer"),
-                       std::invalid_argument);
+                       InputError);
   CHECK_THROWS_WITH_AS(apply_override(j, "k=2.5"), doctest::Contains("takes an integer"),
-                       std::invalid_argument);
+                       InputError);
   CHECK_THROWS_WITH_AS(apply_override(j, "lr=fast"), doctest::Contains("finite number"),
-                       std::invalid_argument);
-  CHECK_THROWS_WITH_AS(apply_override(j, "lr_linear_decay=yes"), doctest::Contains("true or false"),
-                       std::invalid_argument);
-  CHECK_THROWS_WITH_AS(apply_override(j, "k"), doctest::Contains("key=value"), std::invalid_argument);
+                       InputError);
+  CHECK_THROWS_WITH_AS(apply_override(j, "lr_linear_decay=yes"),
+                       doctest::Contains("true or false"), InputError);
+  CHECK_THROWS_WITH_AS(apply_override(j, "k"), doctest::Contains("key=value"), InputError);
+}
+
+TEST_CASE("enums are parsed once at the edge and an unknown name lists the accepted ones") {
+  nlohmann::json j = DqnExperiment{}.to_json();
+  j["projection"] = "frozen";
+  CHECK_THROWS_WITH_AS(DqnExperiment::from_json(j),
+                       doctest::Contains("accepted: none, fixed, trainable, gaussian"), InputError);
+  j = DqnExperiment{}.to_json();
+  j["loss"] = "l1";
+  CHECK_THROWS_WITH_AS(DqnExperiment::from_json(j), doctest::Contains("accepted: mse, huber"),
+                       InputError);
+  j = DqnExperiment{}.to_json();
+  j["k"] = "two";
+  CHECK_THROWS_AS(DqnExperiment::from_json(j), InputError);
+  j = DqnExperiment{}.to_json();
+  j["learning_rate"] = 1;
+  CHECK_THROWS_WITH_AS(DqnExperiment::from_json(j), doctest::Contains("'learning_rate'"),
+                       InputError);
 }
 
 TEST_CASE("validation names the bad field and what is accepted") {
-  DqnConfig c = dqn_preset("cartpole-dqn");
-  c.k = 129;
+  DqnExperiment c;
+  c.network.k = 129;
   CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("k = 129 with D = encoder_width = 128"),
-                       std::invalid_argument);
-  c = dqn_preset("cartpole-dqn");
-  c.env = "Pong-v5";
+                       InputError);
+  c = DqnExperiment{};
+  c.run.env = "Pong-v5";
   CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("CartPole-v1"), std::invalid_argument);
-  c = dqn_preset("cartpole-dqn");
-  c.projection = "frozen";
-  CHECK_THROWS_AS(validate(c), std::invalid_argument);
-  c = dqn_preset("cartpole-dqn");
-  c.loss = "l1";
-  CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("accepted: mse, huber"), std::invalid_argument);
-  c = dqn_preset("cartpole-dqn");
-  c.projection = "none";
-  c.k = 1000;  // ignored for the baseline
+  c = DqnExperiment{};
+  c.run.total_timesteps = 0;
+  CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("total_timesteps must be >= 1"), InputError);
+  c = DqnExperiment{};
+  c.network.projection = nn::ProjectionMode::kNone;
+  c.network.k = 5;
+  CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("the baseline has no bottleneck"),
+                       InputError);
+  c.network.k = 128;
   CHECK_NOTHROW(validate(c));
 }
 
-TEST_CASE("the replay buffer keeps the last capacity transitions and round-trips") {
-  ReplayBuffer b(3, 2);
-  for (int i = 0; i < 5; ++i) {
-    const float o[2] = {float(i), 0}, n[2] = {float(i + 1), 0};
-    b.add(o, i % 2, float(i), n, i == 4);
-  }
-  CHECK(b.size() == 3);
-  Rng rng(1);
-  ReplayBuffer::Batch batch;
-  b.sample(200, rng, batch);
-  for (int i = 0; i < 200; ++i) {
-    CHECK(batch.obs[2 * i] >= 2.0f);  // 0 and 1 were overwritten
-    CHECK(batch.next_obs[2 * i] == batch.obs[2 * i] + 1);
-    CHECK(batch.reward[i] == batch.obs[2 * i]);
-    CHECK(batch.not_terminated[i] == (batch.obs[2 * i] == 4.0f ? 0.0f : 1.0f));
-  }
-  ReplayBuffer c(3, 2);
-  c.deserialize(b.serialize());
-  CHECK(c.serialize() == b.serialize());
-  ReplayBuffer wrong(4, 2);
-  CHECK_THROWS_AS(wrong.deserialize(b.serialize()), std::invalid_argument);
-  CHECK_THROWS_AS(c.deserialize(b.serialize().substr(0, 20)), std::invalid_argument);
+TEST_CASE("resolving: the baseline records k = D, and an explicit other k is refused") {
+  ResolvedConfig r = resolve_config({"cartpole-dqn", "", {"projection=none"}});
+  CHECK(r.agent == "dqn");
+  CHECK(r.config.at("k") == 128);
+  CHECK(r.config.at("projection") == "none");
+  CHECK_THROWS_WITH_AS(resolve_config({"cartpole-dqn", "", {"projection=none", "k=5"}}),
+                       doctest::Contains("baseline has no bottleneck"), InputError);
+  r = resolve_config({"acrobot-dqn", "", {"k=3", "lr=1e-3"}});
+  CHECK(r.config.at("env") == "Acrobot-v1");
+  CHECK(r.config.at("k") == 3);
+  CHECK(!r.seed.has_value());
+}
+
+TEST_CASE("resolving: a run's config.json reruns it, and a JSON object of overrides applies") {
+  const ResolvedConfig base = resolve_config({"acrobot-dqn", "", {"k=4"}});
+  const nlohmann::json run = {{"algorithm", "dqn"}, {"seed", 7}, {"config", base.config},
+                              {"build", {{"git_commit", "x"}}}};
+  const std::string run_file = temp_file("run.json", run.dump());
+  ResolvedConfig r = resolve_config({"", run_file, {}});
+  CHECK(r.config == base.config);
+  CHECK(r.seed == 7u);
+  CHECK_THROWS_WITH_AS(resolve_config({"cartpole-dqn", run_file, {}}),
+                       doctest::Contains("drop --preset"), InputError);
+  const std::string overrides = temp_file("over.json", R"({"lr": 0.001, "k": 3, "loss": "huber"})");
+  r = resolve_config({"cartpole-dqn", overrides, {"k=5"}});
+  CHECK(r.config.at("lr") == 0.001);
+  CHECK(r.config.at("loss") == "huber");
+  CHECK(r.config.at("k") == 5);  // the command line comes after the file
+  CHECK_THROWS_WITH_AS(resolve_config({"", temp_file("bad.json", R"({"lr": )"), {}}),
+                       doctest::Contains("not valid JSON"), InputError);
+  CHECK_THROWS_WITH_AS(resolve_config({"", temp_file("unknown.json", R"({"alpha": 1})"), {}}),
+                       doctest::Contains("unknown config key 'alpha'"), InputError);
+  CHECK_THROWS_WITH_AS(resolve_config({"", "/nonexistent/orthorl.json", {}}),
+                       doctest::Contains("/nonexistent/orthorl.json"), InputError);
 }

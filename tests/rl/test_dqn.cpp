@@ -1,12 +1,13 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "nn/checkpoint.hpp"
-#include "rl/dqn.hpp"
-#include "rl/run_layout.hpp"
+#include "rl/agents/dqn.hpp"
+#include "tensor/archive.hpp"
 #include "run_compare.hpp"
 #include "tensor/atomic_file.hpp"
 
@@ -81,16 +82,17 @@ std::string tmpdir(const std::string& name) {
   return p.string();
 }
 
-DqnConfig tiny_config() {
-  DqnConfig c = dqn_preset("cartpole-dqn");
-  c.total_timesteps = 6000;
-  c.learning_starts = 1000;
-  c.buffer_size = 2000;
-  c.batch_size = 32;
-  c.epsilon_anneal_time = 3000;
-  c.num_evals = 6;
-  c.test_envs = 8;
-  c.checkpoint_every_evals = 1;
+DqnExperiment tiny_config() {
+  DqnExperiment c;  // the cartpole-dqn preset
+
+  c.run.total_timesteps = 6000;
+  c.algo.learning_starts = 1000;
+  c.algo.buffer_size = 2000;
+  c.algo.batch_size = 32;
+  c.algo.epsilon_anneal_time = 3000;
+  c.run.num_evals = 6;
+  c.run.test_envs = 8;
+  c.run.checkpoint_every_evals = 1;
   return c;
 }
 
@@ -110,15 +112,16 @@ TEST_CASE("truncation bootstraps from the final observation, termination does no
 }
 
 TEST_CASE("DQN on CartPole with a small budget learns far above the random policy") {
-  DqnConfig c = dqn_preset("cartpole-dqn");
-  c.total_timesteps = 40000;
-  c.learning_starts = 2000;
-  c.epsilon_anneal_time = 15000;
-  c.target_update_interval = 200;
-  c.lr = 1e-3;
-  c.num_evals = 4;
-  c.test_envs = 32;
-  c.k = 4;
+  DqnExperiment c;  // the cartpole-dqn preset
+
+  c.run.total_timesteps = 40000;
+  c.algo.learning_starts = 2000;
+  c.algo.epsilon_anneal_time = 15000;
+  c.algo.target_update_interval = 200;
+  c.algo.lr = 1e-3;
+  c.run.num_evals = 4;
+  c.run.test_envs = 32;
+  c.network.k = 4;
   const TrainResult r = train_dqn(c, 0, {});
   CHECK(r.status == "finished");
   CHECK(r.env_steps == 40000);
@@ -128,11 +131,11 @@ TEST_CASE("DQN on CartPole with a small budget learns far above the random polic
 }
 
 TEST_CASE("a run gives identical bytes at 1 and 2 threads") {
-  DqnConfig c = tiny_config();
+  DqnExperiment c = tiny_config();
   const std::string a = tmpdir("t1"), b = tmpdir("t2");
-  c.threads = 1;
+  c.run.threads = 1;
   train_dqn(c, 3, {a});
-  c.threads = 2;
+  c.run.threads = 2;
   train_dqn(c, 3, {b});
   CHECK(metrics_without_wall(a) == metrics_without_wall(b));
   CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
@@ -142,7 +145,7 @@ TEST_CASE("a run gives identical bytes at 1 and 2 threads") {
 }
 
 TEST_CASE("a stopped and resumed run ends bit-identical to an uninterrupted one") {
-  DqnConfig c = tiny_config();
+  DqnExperiment c = tiny_config();
   const std::string full = tmpdir("full"), cut = tmpdir("cut");
   const TrainResult whole = train_dqn(c, 5, {full});
   TrainOptions stop{cut};
@@ -160,32 +163,34 @@ TEST_CASE("a stopped and resumed run ends bit-identical to an uninterrupted one"
 }
 
 TEST_CASE("resume refuses a missing checkpoint and a checkpoint of another config") {
-  DqnConfig c = tiny_config();
+  DqnExperiment c = tiny_config();
   const std::string dir = tmpdir("other");
   TrainOptions resume{dir};
   resume.resume = true;
-  CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume), doctest::Contains("no checkpoint"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume), doctest::Contains("no checkpoint"), InputError);
   TrainOptions stop{dir};
   stop.stop_at_steps = 1500;
   train_dqn(c, 0, stop);
-  c.lr = 1e-3;
+  c.algo.lr = 1e-3;
   CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume), doctest::Contains("different config"),
-                       std::invalid_argument);
+                       InputError);
 }
 
 TEST_CASE("a diverging loss stops the run naming the step and keeps the last good checkpoint") {
-  DqnConfig c = tiny_config();
-  c.lr = 1e30;
+  DqnExperiment c = tiny_config();
+  c.algo.lr = 1e30;
   const std::string dir = tmpdir("nan");
-  CHECK_THROWS_WITH_AS(train_dqn(c, 0, {dir}), doctest::Contains("at env step"),
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(train_dqn(c, 0, {dir}), doctest::Contains("at env step"), RunError);
   // Whatever checkpoint exists was written before the divergence and holds finite weights.
   if (std::filesystem::exists(dir + "/checkpoint/state.ckpt")) {
-    const auto ck = nn::Checkpoint::load(dir + "/checkpoint/state.ckpt");
-    for (const auto& name : ck.names("online/")) {
-      const Tensor& w = std::get<Tensor>(ck.entry(name));
-      CHECK(w.array().isFinite().all());
+    for (const auto& [name, bytes] : Archive::load(dir + "/checkpoint/state.ckpt").entries()) {
+      if (name.rfind("agent/online/", 0) != 0) continue;
+      const size_t header = 1 + 4 * size_t(uint8_t(bytes[0]));  // rank, dims
+      for (size_t i = header; i + 4 <= bytes.size(); i += 4) {
+        float w;
+        std::memcpy(&w, bytes.data() + i, 4);
+        CHECK(std::isfinite(w));
+      }
     }
   }
 }

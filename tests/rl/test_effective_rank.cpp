@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rl/effective_rank.hpp"
+#include "rl/core/effective_rank.hpp"
 #include "tensor/linalg.hpp"
 #include "tensor/rng.hpp"
 

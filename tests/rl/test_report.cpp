@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "rl/report.hpp"
-#include "rl/run_layout.hpp"
+#include "rl/experiments/report.hpp"
+#include "rl/core/run_layout.hpp"
 #include "tensor/atomic_file.hpp"
 
 using namespace orthorl;
@@ -45,9 +45,13 @@ void write_text(const std::string& path, const std::string& text) {
 // metrics.csv with the documented columns: eval returns and normalised ranks per evaluation.
 std::string metrics_csv(const std::vector<double>& steps, const std::vector<double>& returns,
                         const std::vector<std::string>& ranks) {
+  // The columns a DQN run writes (rl/core/run.cpp, rl/agents/dqn.hpp).
+  const std::vector<std::string> columns = {
+      "env_steps", "wall_seconds", "steps_per_second", "eval_return_mean", "eval_return_std",
+      "train_return_mean", "train_episodes", "td_loss", "q_mean", "epsilon", "effective_rank",
+      "normalized_effective_rank", "z_norm", "h_norm"};
   std::string csv;
-  for (size_t c = 0; c < kMetricsColumns.size(); ++c)
-    csv += std::string(c ? "," : "") + kMetricsColumns[c];
+  for (size_t c = 0; c < columns.size(); ++c) csv += std::string(c ? "," : "") + columns[c];
   csv += "\n";
   for (size_t t = 0; t < steps.size(); ++t) {
     std::map<std::string, std::string> v = {{"env_steps", std::to_string(int64_t(steps[t]))},
@@ -64,8 +68,7 @@ std::string metrics_csv(const std::vector<double>& steps, const std::vector<doub
                                             {"normalized_effective_rank", ranks[t]},
                                             {"z_norm", "2"},
                                             {"h_norm", "1"}};
-    for (size_t c = 0; c < kMetricsColumns.size(); ++c)
-      csv += (c ? "," : "") + v.at(kMetricsColumns[c]);
+    for (size_t c = 0; c < columns.size(); ++c) csv += (c ? "," : "") + v.at(columns[c]);
     csv += "\n";
   }
   return csv;

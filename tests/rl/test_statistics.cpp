@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rl/statistics.hpp"
+#include "rl/experiments/statistics.hpp"
 #include "tensor/rng.hpp"
 
 using namespace orthorl;

@@ -1,0 +1,85 @@
+#include "rl/core/config.hpp"
+
+#include <sstream>
+
+#include "envs/registry.hpp"
+#include "rl/core/overrides.hpp"
+
+namespace orthorl::nn {
+
+namespace {
+template <typename E, typename Parse>
+void enum_from_json(const nlohmann::json& j, E& out, Parse parse) {
+  if (!j.is_string()) throw InputError("config: expected a name, got " + j.dump());
+  out = parse(j.get<std::string>());
+}
+}  // namespace
+
+void to_json(nlohmann::json& j, Activation a) { j = to_string(a); }
+void from_json(const nlohmann::json& j, Activation& a) { enum_from_json(j, a, parse_activation); }
+void to_json(nlohmann::json& j, Init i) { j = to_string(i); }
+void from_json(const nlohmann::json& j, Init& i) { enum_from_json(j, i, parse_init); }
+void to_json(nlohmann::json& j, ProjectionMode m) { j = to_string(m); }
+void from_json(const nlohmann::json& j, ProjectionMode& m) {
+  enum_from_json(j, m, parse_projection_mode);
+}
+void to_json(nlohmann::json& j, ProjectionInit i) { j = to_string(i); }
+void from_json(const nlohmann::json& j, ProjectionInit& i) {
+  enum_from_json(j, i, parse_projection_init);
+}
+
+}  // namespace orthorl::nn
+
+namespace orthorl::rl {
+
+std::vector<std::string> RunConfig::env_option_list() const {
+  std::vector<std::string> kv;
+  std::stringstream ss(env_options);
+  for (std::string item; std::getline(ss, item, ';');)
+    if (!item.empty()) kv.push_back(item);
+  return kv;
+}
+
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InputError("config: " + what);
+}
+}  // namespace
+
+void validate(const RunConfig& c) {
+  const auto options = c.env_option_list();
+  envs::make(c.env, envs::EnvOptions::parse(options));  // throws naming the id or the option
+  require(c.total_timesteps >= 1,
+          "total_timesteps must be >= 1, got " + std::to_string(c.total_timesteps));
+  require(c.num_envs >= 1, "num_envs must be >= 1, got " + std::to_string(c.num_envs));
+  require(c.test_envs >= 1 && c.num_evals >= 1, "test_envs and num_evals must be >= 1");
+  require(c.test_epsilon >= 0 && c.test_epsilon <= 1, "test_epsilon must be in [0, 1]");
+  require(c.checkpoint_every_evals >= 1, "checkpoint_every_evals must be >= 1");
+  require(c.threads >= 1, "threads must be >= 1, got " + std::to_string(c.threads));
+}
+
+void validate(const NetworkConfig& c) {
+  require(c.encoder_layers >= 1 && c.encoder_width >= 1,
+          "encoder_layers and encoder_width must be >= 1");
+  require(c.head_hidden_layers >= 0 && c.head_width >= 1,
+          "head_hidden_layers must be >= 0 and head_width >= 1");
+  if (c.projection == nn::ProjectionMode::kNone) {
+    require(c.k == c.encoder_width,
+            "k = " + std::to_string(c.k) + " with projection none: the baseline has no "
+            "bottleneck, so k is the encoder width D = " + std::to_string(c.encoder_width) +
+            "; leave k unset or choose a projection");
+  } else {
+    require(c.k >= 1 && c.k <= c.encoder_width,
+            "k = " + std::to_string(c.k) + " with D = encoder_width = " +
+                std::to_string(c.encoder_width) + "; accepted: 1 <= k <= D");
+  }
+}
+
+void check_known_keys(const nlohmann::json& given, const nlohmann::json& known) {
+  if (!given.is_object()) throw InputError("config: expected a JSON object, got " + given.dump());
+  for (auto it = given.begin(); it != given.end(); ++it)
+    if (!known.contains(it.key()))
+      throw InputError("unknown config key '" + it.key() + "'; accepted: " + key_list(known));
+}
+
+}  // namespace orthorl::rl

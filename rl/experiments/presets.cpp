@@ -1,0 +1,124 @@
+#include "rl/experiments/presets.hpp"
+
+#include "rl/agents/dqn.hpp"
+#include "rl/core/overrides.hpp"
+#include "tensor/atomic_file.hpp"
+
+namespace orthorl::rl {
+
+namespace {
+
+nlohmann::json dqn_preset(const std::string& env) {
+  DqnExperiment c;  // the defaults are the paper's table
+  c.run.env = env;
+  return c.to_json();
+}
+
+template <typename Experiment>
+Experiment parse(const nlohmann::json& flat) {
+  return Experiment::from_json(flat);
+}
+
+const std::vector<AgentEntry>& agents() {
+  static const std::vector<AgentEntry> table = {
+      {"dqn",
+       [](const nlohmann::json& flat) {
+         const DqnExperiment c = parse<DqnExperiment>(flat);
+         validate(c);
+         return c.to_json();
+       },
+       [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
+         return train_dqn(parse<DqnExperiment>(flat), seed, options);
+       }},
+  };
+  return table;
+}
+
+}  // namespace
+
+const std::vector<Preset>& presets() {
+  static const std::vector<Preset> table = {
+      {"cartpole-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
+       dqn_preset("CartPole-v1")},
+      {"acrobot-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
+       dqn_preset("Acrobot-v1")},
+  };
+  return table;
+}
+
+std::string preset_names() {
+  std::string s;
+  for (const Preset& p : presets()) s += (s.empty() ? "" : ", ") + p.name;
+  return s;
+}
+
+const Preset& find_preset(const std::string& name) {
+  for (const Preset& p : presets())
+    if (p.name == name) return p;
+  throw InputError("unknown preset '" + name + "'; accepted: " + preset_names());
+}
+
+const AgentEntry& find_agent(const std::string& name) {
+  std::string known;
+  for (const AgentEntry& a : agents()) {
+    if (a.name == name) return a;
+    known += (known.empty() ? "" : ", ") + a.name;
+  }
+  throw InputError("unknown algorithm '" + name + "'; accepted: " + known);
+}
+
+ResolvedConfig resolve_config(const ConfigRequest& request) {
+  ResolvedConfig r;
+  nlohmann::json flat;
+  bool k_given = false;
+  auto apply = [&](const std::string& key_value) {
+    apply_override(flat, key_value);
+    k_given = k_given || key_value.rfind("k=", 0) == 0;
+  };
+  // 1. The preset, or a config file (a run's config.json, or overrides of the preset).
+  nlohmann::json file;
+  if (!request.config_file.empty()) {
+    std::string text;
+    try {
+      text = read_file(request.config_file);
+    } catch (const std::exception& e) {
+      throw InputError(std::string("--config: ") + e.what());
+    }
+    try {
+      file = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("--config " + request.config_file + " is not valid JSON: " + e.what());
+    }
+    if (!file.is_object())
+      throw InputError("--config " + request.config_file + " holds " + file.dump() +
+                       "; expected a JSON object");
+  }
+  const bool run_file = file.contains("algorithm") && file.contains("config");
+  if (run_file) {
+    if (!request.preset.empty())
+      throw InputError("--config " + request.config_file + " is a run's config.json, which "
+                       "holds its whole config: drop --preset");
+    r.agent = file.at("algorithm").get<std::string>();
+    flat = file.at("config");
+    if (file.contains("seed")) r.seed = file.at("seed").get<uint64_t>();
+    k_given = true;  // a run's config records the k it ran with
+  } else {
+    const Preset& p = find_preset(request.preset.empty() ? "cartpole-dqn" : request.preset);
+    r.agent = p.agent;
+    flat = p.config;
+    for (auto it = file.begin(); it != file.end(); ++it) {
+      const nlohmann::json& v = it.value();
+      apply(it.key() + "=" + (v.is_string() ? v.get<std::string>() : v.dump()));
+    }
+  }
+  const AgentEntry& agent = find_agent(r.agent);
+  // 2. The overrides.
+  for (const std::string& kv : request.overrides) apply(kv);
+  // 3. The baseline has no bottleneck: k is D.
+  if (flat.value("projection", "") == "none" && !k_given) flat["k"] = flat.at("encoder_width");
+  // 4. Parse and validate.
+  r.config = agent.canonical(flat);
+  return r;
+}
+
+}  // namespace orthorl::rl

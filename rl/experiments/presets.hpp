@@ -1,0 +1,61 @@
+// Presets and agents, each in one table.
+//
+// A preset is a named flat config (every key of its agent, rl/core/config.hpp) that mirrors a
+// table of the paper's appendix. An agent entry says how to turn a flat config into a typed,
+// validated one and how to train it. `train`, `sweep` and `report` take the agent from the
+// preset (or from the config file a run directory holds).
+//
+// A config is resolved in this order, later steps overriding earlier ones:
+//   1. the preset, or --config FILE: a run's config.json ({"algorithm", "seed", "config"}) or a
+//      flat object of overrides applied over the preset
+//   2. the overrides (`--projection`, `--k`, ... as key=value, then every `--set key=value`)
+//   3. the baseline rule: with projection none, k is the encoder width D unless set explicitly
+//      (and then it must equal D)
+//   4. the agent's parse and validation (InputError naming the key, the value, what is accepted)
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rl/core/run.hpp"
+
+namespace orthorl::rl {
+
+struct Preset {
+  std::string name;       // "cartpole-dqn"
+  std::string agent;      // "dqn"
+  std::string source;     // where its values come from
+  nlohmann::json config;  // flat: every key of the agent's config with its value
+};
+
+const std::vector<Preset>& presets();
+const Preset& find_preset(const std::string& name);  // InputError listing the names
+std::string preset_names();                           // "cartpole-dqn, acrobot-dqn"
+
+struct AgentEntry {
+  std::string name;
+  // The flat config parsed into the agent's typed config, validated, and written back: the
+  // canonical form config.json records.
+  nlohmann::json (*canonical)(const nlohmann::json& flat);
+  TrainResult (*train)(const nlohmann::json& flat, uint64_t seed, const TrainOptions& options);
+};
+const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
+
+struct ConfigRequest {
+  std::string preset;                  // a preset name; may be empty with a run's config.json
+  std::string config_file;             // --config FILE, or empty
+  std::vector<std::string> overrides;  // key=value, in order
+};
+
+struct ResolvedConfig {
+  std::string agent;
+  nlohmann::json config;        // canonical flat config
+  std::optional<uint64_t> seed; // the seed of a run's config.json
+};
+
+ResolvedConfig resolve_config(const ConfigRequest& request);
+
+}  // namespace orthorl::rl

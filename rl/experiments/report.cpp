@@ -1,0 +1,452 @@
+#include "rl/experiments/report.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string_view>
+#include <tuple>
+
+#include "rl/core/run_layout.hpp"
+#include "tensor/error.hpp"
+#include "tensor/atomic_file.hpp"
+
+namespace orthorl::rl {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One finished run, as the report needs it: T = metrics.csv rows.
+struct RunData {
+  int seed = 0;
+  double final_return = 0;
+  std::vector<double> env_steps;    // (T)
+  std::vector<double> eval_return;  // (T) eval_return_mean
+  std::vector<double> rank;         // (T) normalized_effective_rank
+};
+
+// The finished runs of one (env, variant), by seed.
+struct Group {
+  std::string env, variant, projection;
+  int k = 0;
+  std::vector<RunData> runs;
+};
+
+// Table order: env, then the baseline, then projection and k.
+using GroupKey = std::tuple<std::string, bool, std::string, int>;
+
+// "none" -> (none, 0); "<projection>-k<k>" -> (projection, k); anything else is not a variant.
+std::optional<std::pair<std::string, int>> parse_variant(const std::string& name) {
+  if (name == "none") return std::pair<std::string, int>{"none", 0};
+  const size_t at = name.rfind("-k");
+  if (at == std::string::npos || at == 0) return std::nullopt;
+  const std::string projection = name.substr(0, at);
+  if (!std::all_of(projection.begin(), projection.end(),
+                   [](char c) { return c >= 'a' && c <= 'z'; }))
+    return std::nullopt;
+  int k = 0;
+  const char* end = name.data() + name.size();
+  const auto [p, ec] = std::from_chars(name.data() + at + 2, end, k);
+  if (ec != std::errc() || p != end || k < 1 || variant_name(projection, k) != name)
+    return std::nullopt;
+  return std::pair<std::string, int>{projection, k};
+}
+
+// "seed<s>" -> s.
+std::optional<int> parse_seed(const std::string& name) {
+  if (name.rfind("seed", 0) != 0) return std::nullopt;
+  int s = 0;
+  const char* end = name.data() + name.size();
+  const auto [p, ec] = std::from_chars(name.data() + 4, end, s);
+  if (ec != std::errc() || p != end || "seed" + std::to_string(s) != name) return std::nullopt;
+  return s;
+}
+
+// A metrics.csv cell: a number, "nan", or empty (no value).
+double parse_cell(std::string_view cell, const std::string& path, int line) {
+  if (cell.empty()) return kNaN;
+  double v = 0;
+  const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  ORTHORL_CHECK_INPUT(ec == std::errc() && p == cell.data() + cell.size(),
+                "report: " + path + " line " + std::to_string(line) + ": '" + std::string(cell) +
+                    "' is not a number");
+  return v;
+}
+
+std::vector<std::string_view> split(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
+  for (size_t start = 0;;) {
+    const size_t end = line.find(sep, start);
+    out.push_back(line.substr(start, end - start));
+    if (end == std::string_view::npos) return out;
+    start = end + 1;
+  }
+}
+
+// The columns of metrics.csv that the report reads, found by their header names.
+void read_metrics(const std::string& path, RunData& run) {
+  ORTHORL_CHECK_INPUT(fs::exists(path), "report: " + path + " is missing; a finished run has one");
+  const std::string text = read_file(path);
+  std::vector<std::string_view> lines = split(text, '\n');
+  if (!lines.empty() && lines.back().empty()) lines.pop_back();
+  ORTHORL_CHECK_INPUT(!lines.empty(), "report: " + path + " is empty; expected a header and rows");
+  const std::vector<std::string_view> header = split(lines[0], ',');
+  auto column = [&](std::string_view name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    ORTHORL_CHECK_INPUT(it != header.end(),
+                  "report: " + path + " has no column '" + std::string(name) + "'");
+    return size_t(it - header.begin());
+  };
+  const size_t steps = column("env_steps"), ret = column("eval_return_mean"),
+               rank = column("normalized_effective_rank");
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string_view> cells = split(lines[i], ',');
+    ORTHORL_CHECK_INPUT(cells.size() == header.size(),
+                  "report: " + path + " line " + std::to_string(i + 1) + " has " +
+                      std::to_string(cells.size()) + " fields; expected " +
+                      std::to_string(header.size()));
+    run.env_steps.push_back(parse_cell(cells[steps], path, int(i + 1)));
+    run.eval_return.push_back(parse_cell(cells[ret], path, int(i + 1)));
+    run.rank.push_back(parse_cell(cells[rank], path, int(i + 1)));
+  }
+}
+
+// A run directory: its data once summary.json says it finished, otherwise nothing.
+std::optional<RunData> read_run(const std::string& dir, const std::string& env,
+                                const std::string& variant, int seed) {
+  const std::string path = dir + "/summary.json";
+  if (!fs::exists(path)) return std::nullopt;
+  json s;
+  try {
+    s = json::parse(read_file(path));
+  } catch (const json::parse_error& e) {
+    throw InputError("report: " + path + " is not valid JSON (" + e.what() + ")");
+  }
+  ORTHORL_CHECK_INPUT(s.is_object(), "report: " + path + " is not a JSON object");
+  if (s.value("status", std::string()) != "finished") return std::nullopt;
+  // A summary that names another env or variant is a run in the wrong place.
+  for (const auto& [key, expected] : {std::pair{"env", env}, std::pair{"variant", variant}})
+    ORTHORL_CHECK_INPUT(!s.contains(key) || s[key] == expected,
+                  "report: " + path + " says " + key + " = " + s[key].dump() + " but lies in " +
+                      "the directory of " + expected);
+  const json& f = s.contains("final_eval_return") ? s["final_eval_return"] : json();
+  ORTHORL_CHECK_INPUT(
+      f.is_number() && std::isfinite(f.get<double>()),
+      "report: " + path + " has final_eval_return = " + f.dump() + "; expected a finite number");
+  RunData run;
+  run.seed = seed;
+  run.final_return = f.get<double>();
+  read_metrics(dir + "/metrics.csv", run);
+  return run;
+}
+
+// Every run directory <sweep>/<env>/<variant>/seed<s>, in sorted order.
+std::vector<fs::path> sorted_subdirs(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory()) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::map<GroupKey, Group> scan_sweep(const std::string& sweep, Report& report) {
+  ORTHORL_CHECK_INPUT(fs::is_directory(sweep),
+                "report: sweep directory '" + sweep + "' does not exist or is not a directory");
+  std::map<GroupKey, Group> groups;
+  int run_dirs = 0;
+  for (const fs::path& env_dir : sorted_subdirs(sweep)) {
+    const std::string env = env_dir.filename().string();
+    for (const fs::path& variant_dir : sorted_subdirs(env_dir)) {
+      const std::string variant = variant_dir.filename().string();
+      const auto parsed = parse_variant(variant);
+      if (!parsed) continue;
+      Group g{env, variant, parsed->first, parsed->second, {}};
+      std::vector<std::pair<int, fs::path>> seeds;
+      for (const fs::path& seed_dir : sorted_subdirs(variant_dir))
+        if (const auto s = parse_seed(seed_dir.filename().string()))
+          seeds.emplace_back(*s, seed_dir);
+      std::sort(seeds.begin(), seeds.end());
+      for (const auto& [seed, dir] : seeds) {
+        ++run_dirs;
+        if (auto run = read_run(dir.string(), env, variant, seed))
+          g.runs.push_back(std::move(*run));
+        else
+          report.unfinished.push_back(dir.string());
+      }
+      report.finished_runs += int(g.runs.size());
+      if (!g.runs.empty())
+        groups.emplace(GroupKey{env, g.projection != "none", g.projection, g.k}, std::move(g));
+    }
+  }
+  ORTHORL_CHECK_INPUT(run_dirs > 0,
+                "report: sweep directory '" + sweep +
+                    "' holds no run directories "
+                    "(<env>/<variant>/seed<s>/); expected the output of `orthorl sweep`");
+  ORTHORL_CHECK_INPUT(report.finished_runs > 0,
+                "report: none of the " + std::to_string(run_dirs) + " runs in '" + sweep +
+                    "' has finished (no summary.json with status \"finished\")");
+  return groups;
+}
+
+// IQM and interval over seeds at every evaluation point of one metrics column; NaN where a seed
+// has no finite value.
+std::vector<Interval> curve(const Group& g, std::vector<double> RunData::*column,
+                            const BootstrapOptions& options) {
+  const size_t T = (g.runs[0].*column).size();
+  std::vector<Scores> points;
+  std::vector<size_t> at;
+  for (size_t t = 0; t < T; ++t) {
+    Scores p(Eigen::Index(g.runs.size()), 1);
+    bool finite = true;
+    for (size_t r = 0; r < g.runs.size(); ++r) {
+      p(Eigen::Index(r), 0) = (g.runs[r].*column)[t];
+      finite = finite && std::isfinite(p(Eigen::Index(r), 0));
+    }
+    if (!finite) continue;
+    points.push_back(std::move(p));
+    at.push_back(t);
+  }
+  std::vector<Interval> out(T, Interval{kNaN, kNaN, kNaN});
+  if (points.empty()) return out;
+  const std::vector<Interval> ci = stratified_bootstrap_curve(points, Aggregate::kIqm, options);
+  for (size_t i = 0; i < at.size(); ++i) out[at[i]] = ci[i];
+  return out;
+}
+
+// The runs of a variant share their evaluation points, or they are not one experiment.
+void check_shared_steps(const Group& g) {
+  for (const RunData& r : g.runs)
+    ORTHORL_CHECK_INPUT(r.env_steps == g.runs[0].env_steps,
+                  "report: runs of " + g.env + "/" + g.variant + " disagree on env_steps (seed" +
+                      std::to_string(g.runs[0].seed) + " has " +
+                      std::to_string(g.runs[0].env_steps.size()) + " evaluations, seed" +
+                      std::to_string(r.seed) + " has " + std::to_string(r.env_steps.size()) +
+                      " or other steps); refusing to mix runs of different configs");
+}
+
+json interval_json(const Interval& i) {
+  return {{"iqm", i.point}, {"ci_low", i.low}, {"ci_high", i.high}};
+}
+
+json curve_json(const std::vector<Interval>& c) {
+  json out = {{"iqm", json::array()}, {"ci_low", json::array()}, {"ci_high", json::array()}};
+  for (const Interval& i : c) {
+    out["iqm"].push_back(i.point);
+    out["ci_low"].push_back(i.low);
+    out["ci_high"].push_back(i.high);
+  }
+  return out;
+}
+
+json k_json(const std::string& projection, int k) {
+  return projection == "none" ? json(nullptr) : json(k);
+}
+
+// k_min of one env from its table rows.
+EnvKMin env_k_min(const std::string& env, const std::vector<ReportRow>& table) {
+  EnvKMin out{env, std::nullopt, std::nullopt, ""};
+  std::vector<KScore> fixed;
+  for (const ReportRow& r : table) {
+    if (r.env != env) continue;
+    if (r.projection == "none") out.baseline = r.iqm;
+    if (r.projection == "fixed") fixed.push_back({r.k, r.iqm});
+  }
+  if (!out.baseline) {
+    out.note = "no baseline (none) runs";
+  } else if (fixed.empty()) {
+    out.note = "no fixed-projection runs";
+  } else {
+    out.k_min = k_min(*out.baseline, fixed);
+    if (!out.k_min) out.note = "no fixed k recovers the baseline";
+  }
+  return out;
+}
+
+// {variant: runs x tasks} over the envs in order and the seeds finished in all of them.
+json rliable_scores(const std::map<GroupKey, Group>& groups, const std::vector<std::string>& envs,
+                    json& meta) {
+  std::map<std::string, std::map<std::string, const Group*>> by_variant;  // variant -> env -> group
+  for (const auto& [key, g] : groups) by_variant[g.variant][g.env] = &g;
+  json scores = json::object();
+  meta = {{"tasks", envs}, {"seeds", json::object()}, {"omitted", json::array()}};
+  for (const auto& [variant, per_env] : by_variant) {
+    if (per_env.size() != envs.size()) {
+      meta["omitted"].push_back(variant);
+      continue;
+    }
+    // Seeds finished in every env.
+    std::vector<int> common;
+    for (const RunData& r : per_env.begin()->second->runs) common.push_back(r.seed);
+    for (const auto& [env, g] : per_env)
+      std::erase_if(common, [&](int s) {
+        return std::none_of(g->runs.begin(), g->runs.end(),
+                            [&](const RunData& r) { return r.seed == s; });
+      });
+    json rows = json::array();
+    for (int s : common) {
+      json row = json::array();
+      for (const std::string& env : envs)
+        for (const RunData& r : per_env.at(env)->runs)
+          if (r.seed == s) row.push_back(r.final_return);
+      rows.push_back(row);
+    }
+    scores[variant] = rows;
+    meta["seeds"][variant] = common;
+  }
+  return scores;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+std::string k_text(const ReportRow& r) {
+  return r.projection == "none" ? "-" : std::to_string(r.k);
+}
+
+std::string k_min_text(const EnvKMin& m) {
+  return m.k_min ? std::to_string(*m.k_min) : "none (" + m.note + ")";
+}
+
+}  // namespace
+
+Report write_report(const std::string& sweep_dir, const ReportOptions& options) {
+  Report report;
+  const std::map<GroupKey, Group> groups = scan_sweep(sweep_dir, report);
+  std::vector<std::string> envs;
+  for (const auto& [key, g] : groups)
+    if (envs.empty() || envs.back() != g.env) envs.push_back(g.env);
+
+  // The table: final scores, IQM and interval per (env, variant).
+  json table = json::array();
+  for (const auto& [key, g] : groups) {
+    ReportRow row{g.env, g.variant, g.projection, g.k, {}, {}, {}};
+    Scores s(Eigen::Index(g.runs.size()), 1);
+    for (size_t r = 0; r < g.runs.size(); ++r) {
+      row.seeds.push_back(g.runs[r].seed);
+      row.scores.push_back(g.runs[r].final_return);
+      s(Eigen::Index(r), 0) = g.runs[r].final_return;
+    }
+    row.iqm = stratified_bootstrap(s, Aggregate::kIqm, options.bootstrap);
+    table.push_back({{"env", row.env},
+                     {"variant", row.variant},
+                     {"projection", row.projection},
+                     {"k", k_json(row.projection, row.k)},
+                     {"n_seeds", row.seeds.size()},
+                     {"seeds", row.seeds},
+                     {"final_scores", row.scores},
+                     {"iqm", row.iqm.point},
+                     {"ci_low", row.iqm.low},
+                     {"ci_high", row.iqm.high}});
+    report.table.push_back(std::move(row));
+  }
+
+  // k_min per env against its baseline, over the fixed-projection variants.
+  json k_min = json::object();
+  for (const std::string& env : envs) {
+    EnvKMin m = env_k_min(env, report.table);
+    json candidates = json::array();
+    for (const ReportRow& r : report.table)
+      if (r.env == env && r.projection == "fixed")
+        candidates.push_back({{"k", r.k},
+                              {"iqm", r.iqm.point},
+                              {"ci_low", r.iqm.low},
+                              {"ci_high", r.iqm.high},
+                              {"recovers", m.baseline && recovers(*m.baseline, r.iqm)}});
+    k_min[env] = {
+        {"k_min", m.k_min ? json(*m.k_min) : json(nullptr)},
+        {"baseline", m.baseline ? interval_json(*m.baseline) : json(nullptr)},
+        {"threshold", m.baseline ? json(recovery_threshold(m.baseline->point)) : json(nullptr)},
+        {"candidates", candidates},
+        {"note", m.note}};
+    report.k_min.push_back(std::move(m));
+  }
+
+  // Learning and effective-rank curves per (env, variant).
+  BootstrapOptions curve_options = options.bootstrap;
+  curve_options.resamples = options.curve_resamples;
+  json curves = json::array();
+  for (const auto& [key, g] : groups) {
+    check_shared_steps(g);
+    curves.push_back(
+        {{"env", g.env},
+         {"variant", g.variant},
+         {"projection", g.projection},
+         {"k", k_json(g.projection, g.k)},
+         {"n_seeds", g.runs.size()},
+         {"env_steps", g.runs[0].env_steps},
+         {"eval_return", curve_json(curve(g, &RunData::eval_return, curve_options))},
+         {"normalized_effective_rank", curve_json(curve(g, &RunData::rank, curve_options))}});
+  }
+
+  // The three files.
+  json rliable_meta;
+  const json rliable = rliable_scores(groups, envs, rliable_meta);
+  const BootstrapOptions& b = options.bootstrap;
+  const json out = {
+      {"sweep", sweep_dir},
+      {"statistic", "IQM (25% trimmed mean) over seeds, stratified-bootstrap percentile interval"},
+      {"bootstrap",
+       {{"resamples", b.resamples},
+        {"curve_resamples", options.curve_resamples},
+        {"confidence", b.confidence},
+        {"seed", b.seed}}},
+      {"recovery_rule", "IQM_k >= IQM_none - 0.05 |IQM_none| and the intervals intersect"},
+      {"runs", {{"finished", report.finished_runs}, {"unfinished", report.unfinished}}},
+      {"envs", envs},
+      {"table", table},
+      {"k_min", k_min},
+      {"curves", curves},
+      {"rliable", rliable_meta}};
+  atomic_write_file(sweep_dir + "/report.json", out.dump(1) + "\n");
+  atomic_write_file(sweep_dir + "/scores_rliable.json", rliable.dump(1) + "\n");
+  atomic_write_file(sweep_dir + "/report.md", format_report_markdown(report));
+  return report;
+}
+
+std::string format_report(const Report& report) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-20s %-10s %4s %6s %10s %10s %10s\n", "env", "projection", "k",
+                "seeds", "IQM", "CI low", "CI high");
+  out += line;
+  for (const ReportRow& r : report.table) {
+    std::snprintf(line, sizeof line, "%-20s %-10s %4s %6zu %10s %10s %10s\n", r.env.c_str(),
+                  r.projection.c_str(), k_text(r).c_str(), r.seeds.size(),
+                  number(r.iqm.point).c_str(), number(r.iqm.low).c_str(),
+                  number(r.iqm.high).c_str());
+    out += line;
+  }
+  out += "\n";
+  for (const EnvKMin& m : report.k_min) out += "k_min " + m.env + ": " + k_min_text(m) + "\n";
+  out += std::to_string(report.finished_runs) + " runs finished, " +
+         std::to_string(report.unfinished.size()) + " unfinished\n";
+  return out;
+}
+
+std::string format_report_markdown(const Report& report) {
+  std::string out =
+      "| env | projection | k | seeds | IQM | CI low | CI high |\n"
+      "|---|---|---:|---:|---:|---:|---:|\n";
+  for (const ReportRow& r : report.table)
+    out += "| " + r.env + " | " + r.projection + " | " + k_text(r) + " | " +
+           std::to_string(r.seeds.size()) + " | " + number(r.iqm.point) + " | " +
+           number(r.iqm.low) + " | " + number(r.iqm.high) + " |\n";
+  out += "\n";
+  for (const EnvKMin& m : report.k_min) out += "- k_min " + m.env + ": " + k_min_text(m) + "\n";
+  out += "\n" + std::to_string(report.finished_runs) + " runs finished, " +
+         std::to_string(report.unfinished.size()) + " unfinished.\n";
+  return out;
+}
+
+}  // namespace orthorl::rl

@@ -1,0 +1,81 @@
+// `orthorl report`: the statistics of a finished (or partly finished) sweep directory.
+//
+// Reads the layout of rl/run_layout.hpp: <sweep>/<env>/<variant>/seed<s>/. A run counts once its
+// summary.json says "status": "finished"; the others are counted as unfinished and left out.
+// Per (env, variant) it computes, over the finished seeds:
+//   - the final score of each seed: summary.json's final_eval_return;
+//   - the table row: IQM over seeds with its stratified-bootstrap percentile interval
+//     (rl/statistics.hpp; one task per row, so the strata are trivial);
+//   - learning curves: at each metrics.csv row, the IQM and interval of eval_return_mean and of
+//     normalized_effective_rank over seeds (the runs of a variant must share their env_steps
+//     column; a point where some seed has no finite value is left out, null in the JSON).
+// Per env, k_min over the "fixed-k<k>" variants against that env's "none" baseline
+// (rl/statistics.hpp states the rule, with its handling of negative returns).
+//
+// Files written into the sweep directory, each atomically:
+//   report.json          everything above, for tools/plot_report.py
+//   scores_rliable.json  {variant: runs x tasks} for rliable: tasks are the envs in ascending
+//                        byte order of their names (listed in report.json "rliable.tasks"), runs
+//                        the seeds finished in every env (ascending, "rliable.seeds"); a variant
+//                        missing from some env is left out ("rliable.omitted")
+//   report.md            the table and k_min as Markdown
+// The table's intervals use options.bootstrap (50,000 replicates by default, as rliable); the
+// curves the same with curve_resamples replicates. A report is a pure function of the sweep's
+// files and the options.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rl/experiments/statistics.hpp"
+
+namespace orthorl::rl {
+
+// Replicates per curve point: a sweep's curves hold thousands of points (2 envs x 6 variants x
+// 2 curves x 100 evaluations), which at 50,000 each would take about a minute; 5,000 keep the
+// Monte Carlo error of a band's edge well under its width.
+inline constexpr int kDefaultCurveResamples = 5'000;
+
+struct ReportOptions {
+  BootstrapOptions bootstrap;  // resamples, confidence and seed of the table's intervals
+  int curve_resamples = kDefaultCurveResamples;  // replicates per curve point (same seed)
+};
+
+// One (env, variant) row of the table.
+struct ReportRow {
+  std::string env;             // env id: the sweep's first directory level
+  std::string variant;         // "none" or "<projection>-k<k>"
+  std::string projection;      // none, fixed, trainable or gaussian
+  int k = 0;                   // bottleneck dimension; 0 for the baseline
+  std::vector<int> seeds;      // finished seeds, ascending
+  std::vector<double> scores;  // their final_eval_return, in the same order
+  Interval iqm;                // IQM over seeds with its interval
+};
+
+// The recovery threshold of one env.
+struct EnvKMin {
+  std::string env;
+  std::optional<Interval> baseline;  // the "none" row's IQM, if the sweep has one
+  std::optional<int> k_min;          // smallest recovering fixed k, if any
+  std::string note;                  // why there is no k_min, or empty
+};
+
+struct Report {
+  std::vector<ReportRow> table;  // by env, then the baseline, then projection and k
+  std::vector<EnvKMin> k_min;    // one per env, in env order
+  int finished_runs = 0;
+  std::vector<std::string> unfinished;  // run directories not (yet) finished
+};
+
+// Reads the sweep, computes the report and writes report.json, scores_rliable.json and
+// report.md into it. Throws std::invalid_argument naming the path when the directory is missing,
+// holds no run directories, has no finished run, or holds malformed or inconsistent run files.
+Report write_report(const std::string& sweep_dir, const ReportOptions& options = {});
+
+// The table and k_min as aligned text, for the terminal.
+std::string format_report(const Report& report);
+// The same as Markdown.
+std::string format_report_markdown(const Report& report);
+
+}  // namespace orthorl::rl

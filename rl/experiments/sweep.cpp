@@ -1,0 +1,238 @@
+#include "rl/experiments/sweep.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "rl/core/run_layout.hpp"
+#include "rl/core/run_lock.hpp"
+#include "rl/core/signals.hpp"
+#include "rl/experiments/presets.hpp"
+#include "tensor/atomic_file.hpp"
+
+extern char** environ;
+
+namespace orthorl::rl {
+
+namespace fs = std::filesystem;
+
+std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
+  if (spec.presets.empty()) throw InputError("sweep: no preset given");
+  if (spec.ks.empty()) throw InputError("sweep: no k given (e.g. --k none,1,2)");
+  if (spec.seeds < 1)
+    throw InputError("sweep: --seeds must be >= 1, got " + std::to_string(spec.seeds));
+  if (spec.steps < 0)
+    throw InputError("sweep: --steps must be >= 1, got " + std::to_string(spec.steps));
+  std::vector<SweepRun> runs;
+  for (const std::string& preset : spec.presets) {
+    const Preset& base = find_preset(preset);
+    for (const std::string& ks : spec.ks) {
+      SweepRun r;
+      r.preset = preset;
+      r.env = base.config.at("env").get<std::string>();
+      if (ks == "none") {
+        r.projection = "none";
+      } else {
+        size_t used = 0;
+        int k = 0;
+        try {
+          k = std::stoi(ks, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != ks.size() || k < 1)
+          throw InputError("sweep: k '" + ks + "' is not accepted; accepted: none or an "
+                           "integer >= 1");
+        r.projection = spec.projection;
+        r.k = k;
+      }
+      r.variant = variant_name(r.projection, r.k);
+      // The cell's config, resolved and validated now, before any run starts.
+      ConfigRequest request{preset, "", {"projection=" + r.projection,
+                                         "projection_init=" + spec.projection_init}};
+      if (r.projection != "none") request.overrides.push_back("k=" + std::to_string(r.k));
+      if (spec.steps > 0) request.overrides.push_back("total_timesteps=" + std::to_string(spec.steps));
+      request.overrides.insert(request.overrides.end(), spec.overrides.begin(), spec.overrides.end());
+      try {
+        resolve_config(request);
+      } catch (const InputError& e) {
+        throw InputError("sweep: the cell " + r.env + "/" + r.variant + " is not a valid run: " +
+                         e.what());
+      }
+      for (int seed = 0; seed < spec.seeds; ++seed) {
+        SweepRun s = r;
+        s.seed = seed;
+        s.dir = run_dir(spec.out, s.env, s.variant, seed);
+        s.argv = {"train", "--preset", preset, "--projection", s.projection, "--init",
+                  spec.projection_init, "--seed", std::to_string(seed), "--out", s.dir};
+        if (s.projection != "none") s.argv.insert(s.argv.end(), {"--k", std::to_string(s.k)});
+        if (spec.steps > 0) s.argv.insert(s.argv.end(), {"--steps", std::to_string(spec.steps)});
+        for (const auto& o : spec.overrides) s.argv.insert(s.argv.end(), {"--set", o});
+        runs.push_back(s);
+      }
+    }
+  }
+  return runs;
+}
+
+namespace {
+
+nlohmann::json spec_json(const SweepSpec& s) {
+  std::string agents;
+  for (const auto& p : s.presets) {
+    const std::string& a = find_preset(p).agent;
+    if (agents.find(a) == std::string::npos) agents += (agents.empty() ? "" : ",") + a;
+  }
+  return {{"algorithm", agents},         {"presets", s.presets},
+          {"ks", s.ks},                  {"seeds", s.seeds},
+          {"projection", s.projection},  {"projection_init", s.projection_init},
+          {"overrides", s.overrides},    {"steps", s.steps}};
+}
+
+bool finished(const SweepRun& r) { return fs::exists(r.dir + "/summary.json"); }
+
+// Starts `exe argv...` with OMP_NUM_THREADS=1 and stdout/stderr into <dir>/log.txt.
+pid_t spawn_run(const std::string& exe, const SweepRun& r) {
+  fs::create_directories(r.dir);
+  std::vector<std::string> args = {exe};
+  args.insert(args.end(), r.argv.begin(), r.argv.end());
+  // Continue a run that checkpointed; restart one that stopped before its first checkpoint.
+  if (fs::exists(r.dir + "/checkpoint/state.ckpt")) {
+    args.push_back("--resume");
+  } else if (fs::exists(r.dir + "/config.json")) {
+    args.push_back("--force");
+  }
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e)
+    if (std::string(*e).rfind("OMP_NUM_THREADS=", 0) != 0) env_strings.push_back(*e);
+  env_strings.push_back("OMP_NUM_THREADS=1");
+  std::vector<char*> cenv;
+  for (auto& e : env_strings) cenv.push_back(e.data());
+  cenv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string log = r.dir + "/log.txt";
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, cargs.data(), cenv.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw RunError("sweep: cannot start " + exe + ": " + std::strerror(rc));
+  return pid;
+}
+
+}  // namespace
+
+void claim_sweep_dir(const SweepSpec& spec) {
+  const std::string path = spec.out + "/sweep.json";
+  const nlohmann::json mine = spec_json(spec);
+  if (fs::exists(path)) {
+    const auto theirs = nlohmann::json::parse(read_file(path));
+    if (theirs != mine)
+      throw InputError("sweep: " + spec.out + " holds a sweep with a different grid or config (" +
+                       theirs.dump() + "); refusing to mix runs: use another --out");
+    return;
+  }
+  fs::create_directories(spec.out);
+  atomic_write_file(path, mine.dump(2) + "\n");
+}
+
+SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe) {
+  if (jobs < 1) throw InputError("sweep: --jobs must be >= 1, got " + std::to_string(jobs));
+  const auto runs = plan_sweep(spec);
+  claim_sweep_dir(spec);
+  install_stop_handlers();
+  SweepReport rep;
+  rep.total = int(runs.size());
+  // Seed-major order: every (env, variant) cell gets seed 0 before any gets seed 1, so that a
+  // sweep stopped early still covers the whole grid.
+  std::vector<const SweepRun*> order;
+  for (const auto& r : runs) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const SweepRun* a, const SweepRun* b) { return a->seed < b->seed; });
+  std::map<pid_t, const SweepRun*> running;
+  size_t next = 0;
+  // Keep `jobs` children running; reap in completion order.
+  while (next < order.size() || !running.empty()) {
+    while (!stop_requested() && next < order.size() && int(running.size()) < jobs) {
+      const SweepRun& r = *order[next++];
+      if (finished(r)) {
+        ++rep.skipped;
+        continue;
+      }
+      if (RunLock::held_elsewhere(r.dir)) {
+        rep.elsewhere.push_back(r.dir);
+        continue;
+      }
+      running[spawn_run(exe, r)] = &r;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        // Forward a stop request to the children: they checkpoint and exit.
+        for (auto& [child, run] : running) ::kill(child, SIGTERM);
+        continue;
+      }
+      break;
+    }
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && finished(*it->second)) {
+      ++rep.finished;
+    } else if (RunLock::held_elsewhere(it->second->dir)) {
+      // Another process took the run between the check and the child's start.
+      rep.elsewhere.push_back(it->second->dir);
+    } else if (!stop_requested()) {
+      rep.failed.push_back(it->second->dir);
+    }
+    running.erase(it);
+  }
+  rep.interrupted = stop_requested();
+  return rep;
+}
+
+std::string emit_slurm(const SweepSpec& spec, const std::string& exe) {
+  const auto runs = plan_sweep(spec);
+  claim_sweep_dir(spec);
+  std::string tasks;
+  for (const auto& r : runs) {
+    std::string line = exe;
+    for (const auto& a : r.argv) line += " '" + a + "'";
+    tasks += line + "\n";
+  }
+  atomic_write_file(spec.out + "/tasks.txt", tasks);
+  const std::string script =
+      "#!/bin/bash\n"
+      "# One array task per run directory; each task resumes its run if a checkpoint exists.\n"
+      "#SBATCH --job-name=orthorl-sweep\n"
+      "#SBATCH --array=0-" + std::to_string(runs.size() - 1) + "\n"
+      "#SBATCH --cpus-per-task=1\n"
+      "#SBATCH --signal=B:USR1@120\n"
+      "#SBATCH --output=" + spec.out + "/slurm-%A_%a.out\n"
+      "export OMP_NUM_THREADS=1\n"
+      "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + spec.out + "/tasks.txt)\n"
+      "dir=$(echo \"$line\" | sed -E \"s/.*'--out' '([^']*)'.*/\\1/\")\n"
+      "[ -f \"$dir/summary.json\" ] && exit 0\n"
+      "resume=\"\"; [ -f \"$dir/checkpoint/state.ckpt\" ] && resume=--resume\n"
+      "eval \"exec $line $resume\"\n";
+  const std::string path = spec.out + "/sweep.sbatch";
+  atomic_write_file(path, script);
+  return path;
+}
+
+}  // namespace orthorl::rl

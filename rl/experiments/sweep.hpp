@@ -1,0 +1,56 @@
+// Sweeps: the grid (env x variant x seed) of one algorithm's runs, run on a local process pool
+// or emitted as a Slurm job array, into one sweep directory (rl/run_layout.hpp).
+//
+// Runs start in seed-major order (the whole grid at seed 0 first). Each run is a child process `orthorl train ...` with OMP_NUM_THREADS=1, its output in
+// <run>/log.txt. A finished run (summary.json present) is skipped; an interrupted one (a
+// checkpoint but no summary) is resumed with --resume; so a killed sweep, rerun, finishes the
+// rest and loses nothing. A run that another process is training (its lock is held: a second
+// sweep on the same directory, or a Slurm task) is skipped as running elsewhere. Every cell's
+// config is resolved and validated before the first run starts. A sweep directory made with
+// another grid or config is refused.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace orthorl::rl {
+
+struct SweepSpec {
+  std::vector<std::string> presets;    // one per env, e.g. {"cartpole-dqn", "acrobot-dqn"}
+  std::vector<std::string> ks;         // "none" for the baseline, else integers
+  int seeds = 10;                      // seeds 0 .. seeds-1
+  std::string projection = "fixed";    // the mode of the non-baseline variants
+  std::string projection_init = "qr";
+  std::vector<std::string> overrides;  // key=value applied to every run
+  int64_t steps = 0;                   // total_timesteps override; 0 keeps the preset's
+  std::string out;                     // the sweep directory
+};
+
+struct SweepRun {
+  std::string preset, env, variant, projection, dir;
+  int k = 0;  // 0 for the baseline
+  int seed = 0;
+  std::vector<std::string> argv;  // the `orthorl train` arguments that produce it
+};
+
+// The grid in a fixed order (env, variant, seed), each with its directory and command.
+std::vector<SweepRun> plan_sweep(const SweepSpec& spec);
+
+// Writes (or checks against) <out>/sweep.json; throws std::invalid_argument when the directory
+// holds a sweep of another spec.
+void claim_sweep_dir(const SweepSpec& spec);
+
+struct SweepReport {
+  int total = 0, skipped = 0, finished = 0;
+  std::vector<std::string> failed;     // run directories whose process failed
+  std::vector<std::string> elsewhere;  // run directories another process is training
+  bool interrupted = false;
+};
+
+// Runs every unfinished run, `jobs` at a time, with `exe` as the orthorl binary.
+SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe);
+
+// A Slurm array script (one task per run) and its task list, written into the sweep dir.
+std::string emit_slurm(const SweepSpec& spec, const std::string& exe);
+
+}  // namespace orthorl::rl

@@ -1,0 +1,19 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+
+#include "tensor/atomic_file.hpp"
+
+using namespace orthorl;
+
+TEST_CASE("an atomic write replaces the file whole and leaves no temporary behind") {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "orthorl_test_atomic.txt").string();
+  atomic_write_file(path, "first");
+  atomic_write_file(path, "second, longer");
+  CHECK(read_file(path) == "second, longer");
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+    CHECK(e.path().string().find("orthorl_test_atomic.txt.tmp") == std::string::npos);
+  std::filesystem::remove(path);
+  CHECK_THROWS_WITH_AS(read_file(path), doctest::Contains(path.c_str()), std::invalid_argument);
+}
