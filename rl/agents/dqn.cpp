@@ -139,7 +139,7 @@ double DqnAgent::update(const ReplayBuffer::Batch& batch) {
                                             : autograd::mse(tape_, qa, y);
   const double l = tape_.value(loss)[0];
   if (!std::isfinite(l))
-    throw RunError("dqn: the TD loss is " + format_number(l) + " at env step " +
+    throw RunError("dqn: the run diverged: the TD loss is " + format_number(l) + " at env step " +
                    std::to_string(env_steps_) +
                    "; stopped without writing these weights (the last good checkpoint is kept)");
   // Update.

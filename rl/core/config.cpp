@@ -63,6 +63,12 @@ void validate(const NetworkConfig& c) {
           "encoder_layers and encoder_width must be >= 1");
   require(c.head_hidden_layers >= 0 && c.head_width >= 1,
           "head_hidden_layers must be >= 0 and head_width >= 1");
+  const bool orthonormal = c.projection == nn::ProjectionMode::kFixed ||
+                           c.projection == nn::ProjectionMode::kTrainable;
+  require(orthonormal || c.projection_init == nn::ProjectionInit::kQr,
+          "projection_init " + nn::to_string(c.projection_init) + " has no effect with projection " +
+              nn::to_string(c.projection) + " (only fixed and trainable draw an orthonormal B); "
+              "leave it at qr");
   if (c.projection == nn::ProjectionMode::kNone) {
     require(c.k == c.encoder_width,
             "k = " + std::to_string(c.k) + " with projection none: the baseline has no "

@@ -86,6 +86,10 @@ void Run::evaluate_and_log(Agent& agent) {
   const Evaluation e = evaluator_.run(uint64_t(evals_done_), [&](const Tensor& obs, PolicyStep& out) {
     agent.evaluation_policy(obs, out);
   });
+  if (!e.z.allFinite() || !e.h.allFinite())
+    throw RunError("the run diverged: the features z and h of the evaluation at env step " +
+                   std::to_string(agent.env_steps()) + " are not finite (the last good "
+                   "checkpoint is kept)");
   const FeatureDiagnostics d = diagnose(e);
   double mean = 0, sq = 0;
   for (double r : e.returns) mean += r;

@@ -172,7 +172,7 @@ TEST_CASE("a run that fails for another reason exits 1 and loses nothing") {
             log) == 1);
   const std::string text = read_file(log);
   CHECK(text.find("not an orthorl checkpoint") != std::string::npos);
-  CHECK(text.find("the TD loss is") != std::string::npos);
+  CHECK(text.find("the run diverged") != std::string::npos);
 }
 
 TEST_CASE("a directory that holds a run is refused unless --resume or --force is given") {

@@ -132,6 +132,11 @@ TEST_CASE("validation names the bad field and what is accepted") {
                        InputError);
   c.network.k = 128;
   CHECK_NOTHROW(validate(c));
+  c = DqnExperiment{};
+  c.network.projection = nn::ProjectionMode::kGaussian;
+  c.network.projection_init = nn::ProjectionInit::kSvd;
+  CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("has no effect with projection gaussian"),
+                       InputError);
 }
 
 TEST_CASE("resolving: the baseline records k = D, and an explicit other k is refused") {
