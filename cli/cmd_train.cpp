@@ -34,8 +34,6 @@ struct TrainArgs {
   bool resume = false, force = false;
 };
 
-}  // namespace
-
 // The config request of a train invocation: preset or file, then the named options, then --set.
 rl::ConfigRequest train_request(const CLI::App& sub, const TrainArgs& a) {
   rl::ConfigRequest r{a.preset, a.config, {}};
@@ -65,6 +63,8 @@ rl::ConfigRequest train_request(const CLI::App& sub, const TrainArgs& a) {
   r.overrides.insert(r.overrides.end(), a.sets.begin(), a.sets.end());
   return r;
 }
+
+}  // namespace
 
 void add_train_command(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();

@@ -14,21 +14,16 @@ nlohmann::json dqn_preset(const std::string& env) {
   return c.to_json();
 }
 
-template <typename Experiment>
-Experiment parse(const nlohmann::json& flat) {
-  return Experiment::from_json(flat);
-}
-
 const std::vector<AgentEntry>& agents() {
   static const std::vector<AgentEntry> table = {
       {"dqn",
        [](const nlohmann::json& flat) {
-         const DqnExperiment c = parse<DqnExperiment>(flat);
+         const DqnExperiment c = DqnExperiment::from_json(flat);
          validate(c);
          return c.to_json();
        },
        [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
-         return train_dqn(parse<DqnExperiment>(flat), seed, options);
+         return train_dqn(DqnExperiment::from_json(flat), seed, options);
        }},
   };
   return table;
