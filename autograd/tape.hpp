@@ -59,6 +59,9 @@ class Tape {
   // A leaf that refers to `value` (which must outlive the tape's use of it). With a gradient
   // accumulator the leaf requires grad and backward() adds dL/d value into *grad.
   Var leaf(const TensorT<T>& value, TensorT<T>* grad = nullptr, const char* name = "leaf");
+  // A temporary would be destroyed while the tape still points at it: refused at compile time.
+  Var leaf(const TensorT<T>&& value, TensorT<T>* grad = nullptr,
+           const char* name = "leaf") = delete;
 
   // Start a node for an op with the given inputs; the op fills value (and aux) and, when the
   // node requires grad, sets backward. Returns the new node; references stay valid.

@@ -5,6 +5,25 @@ using namespace orthorl;
 using namespace orthorl::autograd;
 using orthorl::testing::random_tensor;
 
+// Whether tape.leaf takes an argument of type V, with and without a gradient accumulator.
+template <typename V>
+constexpr bool leaf_accepts = requires(Tape<float>& t, V&& v, Tensor* g) {
+  t.leaf(std::forward<V>(v));
+  t.leaf(std::forward<V>(v), g);
+};
+
+TEST_CASE("leaf refuses a temporary at compile time and refers to a named tensor's storage") {
+  static_assert(leaf_accepts<Tensor&>);
+  static_assert(leaf_accepts<const Tensor&>);
+  static_assert(!leaf_accepts<Tensor>);
+  static_assert(!leaf_accepts<Tensor&&>);
+  static_assert(!leaf_accepts<const Tensor&&>);
+  static_assert(!leaf_accepts<const Tensor>);
+  Tape<float> t;
+  const Tensor x(Shape{3}, 1.0f);
+  CHECK(t.value(t.leaf(x)).data() == x.data());
+}
+
 TEST_CASE("a Var used by several ops accumulates every path's gradient") {
   // y = sum(x * x + 3 x + tanh(x)): dy/dx = 2x + 3 + 1 - tanh^2(x).
   Tape<double> t;
