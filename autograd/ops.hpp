@@ -32,7 +32,8 @@ template <typename T> Var log(Tape<T>& t, Var x);                   // y = ln x
 template <typename T> Var square(Tape<T>& t, Var x);                // y = x^2
 template <typename T> Var sqrt(Tape<T>& t, Var x);                  // y = sqrt(x)
 template <typename T> Var abs(Tape<T>& t, Var x);                   // y = |x|
-template <typename T> Var clamp(Tape<T>& t, Var x, double lo, double hi);  // y = min(max(x,lo),hi)
+// y = min(max(x, lo), hi); dy/dx = [lo <= x <= hi], bounds included (torch.clamp's backward).
+template <typename T> Var clamp(Tape<T>& t, Var x, double lo, double hi);
 
 // ---- reductions and normalisers (ops_reduce.cpp) ----
 template <typename T> Var sum(Tape<T>& t, Var x);                   // y = sum_ij x_ij, (1)

@@ -315,7 +315,7 @@ Var abs(Tape<T>& t, Var x) {
   return Var{t.size() - 1};
 }
 
-// y = min(max(x, lo), hi);  dx += dy [lo < x < hi]
+// y = min(max(x, lo), hi);  dx += dy [lo <= x <= hi], bounds included as in torch.clamp
 template <typename T>
 Var clamp(Tape<T>& t, Var x, double lo, double hi) {
   ORTHORL_CHECK(lo <= hi, "clamp: lo " + std::to_string(lo) + " > hi " + std::to_string(hi));
@@ -324,8 +324,7 @@ Var clamp(Tape<T>& t, Var x, double lo, double hi) {
   n.value.array() = t.value(x).array().max(T(lo)).min(T(hi));
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const auto xa = t.value({n.in[0]}).array();
-    t.grad({n.in[0]}).array() +=
-        (xa > T(n.f[0]) && xa < T(n.f[1])).select(n.grad.array(), T(0));
+    t.grad({n.in[0]}).array() += (xa >= T(n.f[0]) && xa <= T(n.f[1])).select(n.grad.array(), T(0));
   };
   return Var{t.size() - 1};
 }

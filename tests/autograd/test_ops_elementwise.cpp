@@ -70,6 +70,25 @@ TEST_CASE("unary op gradients match finite differences") {
   check_gradient([](T64& t, const V& v) { return clamp(t, v[0], -1.0, 1.0); }, {c});
 }
 
+TEST_CASE("clamp passes the gradient at both bounds and blocks it outside, like torch.clamp") {
+  Tape<float> t;
+  Tensor x = Tensor::from_values(Shape{6}, {-1.0f, 1.0f, -1.5f, 1.5f, 0.25f, -0.999f}),
+         dx(Shape{6});
+  Var y = clamp(t, t.leaf(x, &dx), -1.0, 1.0);
+  t.backward(sum(t, y));
+  const std::vector<float> expected = {1, 1, 0, 0, 1, 1};
+  for (int i = 0; i < 6; ++i) CHECK(dx[i] == expected[i]);
+  CHECK(t.value(y)[2] == -1.0f);
+  CHECK(t.value(y)[3] == 1.0f);
+  // lo == hi: only x equal to the bound passes the gradient.
+  Tape<double> t64;
+  Tensor64 z = Tensor64::from_values(Shape{3}, {0.5, 0.4, 0.6}), dz(Shape{3});
+  t64.backward(sum(t64, clamp(t64, t64.leaf(z, &dz), 0.5, 0.5)));
+  CHECK(dz[0] == 1.0);
+  CHECK(dz[1] == 0.0);
+  CHECK(dz[2] == 0.0);
+}
+
 TEST_CASE("relu forward and backward by hand") {
   Tape<float> t;
   Tensor x = Tensor::from_values(Shape{4}, {-1.0f, 0.5f, 2.0f, -0.1f}), dx(Shape{4});
