@@ -3,8 +3,7 @@
 // and backward of an op are written together in one function (ops_<family>.cpp).
 //
 // Shapes: tensors are seen as (rows, cols) matrices, leading extents folded into rows.
-// Broadcasting (binary elementwise ops): b may have a's shape, be a scalar (numel 1), a row
-// ((C) or (1,C)) added to every row of a, or a column ((R,1)) added to every column of a.
+// Binary elementwise ops broadcast by the one rule stated at the top of their family below.
 // Reductions along an axis keep the reduced axis: axis 0 gives (1,C), axis 1 gives (R,1).
 // All ops exist for float (training) and double (gradient checks, theory).
 #pragma once
@@ -16,12 +15,26 @@
 namespace orthorl::autograd {
 
 // ---- elementwise (ops_elementwise.cpp) ----
-template <typename T> Var add(Tape<T>& t, Var a, Var b);      // y = a + b (b broadcast)
-template <typename T> Var sub(Tape<T>& t, Var a, Var b);      // y = a - b (b broadcast)
-template <typename T> Var mul(Tape<T>& t, Var a, Var b);      // y = a * b (b broadcast)
-template <typename T> Var div(Tape<T>& t, Var a, Var b);      // y = a / b (b broadcast)
-template <typename T> Var minimum(Tape<T>& t, Var a, Var b);  // y = min(a, b), same shape
-template <typename T> Var maximum(Tape<T>& t, Var a, Var b);  // y = max(a, b), same shape
+// Broadcasting, one rule for every binary elementwise op (add, sub, mul, div, minimum, maximum,
+// and the composites built on them, mse and huber), for either operand:
+// - NumPy's rule: the shapes are aligned at their last axis, a missing leading axis counts as 1,
+//   and on every axis the two extents are equal or one of them is 1, which is then repeated
+//   along the other. The result has the larger rank and on every axis the larger extent:
+//   (N,C) with (C), (1,C), (N,1), (1) or (1,1) gives (N,C); (N,1) with (1,C) gives (N,C);
+//   (B,N,C) with (N,1) gives (B,N,C); (1) with (N,C) gives (N,C).
+// - One deliberate difference from NumPy: a rank-1 (N) facing an operand whose last two
+//   extents are (N,1) is read as that column (N,1). So (N) with (N,1) gives (N,1), element by
+//   element, where NumPy would silently build the (N,N) outer product. Only equal N is read so:
+//   (N) with (M,1), M != N, follows NumPy and gives (M,N).
+// - Shapes that do not broadcast throw std::invalid_argument naming the op and both shapes.
+// Backward sums dy over the axes along which an input was repeated (sum_rep), so each gradient
+// has its input's shape.
+template <typename T> Var add(Tape<T>& t, Var a, Var b);      // y = a + b
+template <typename T> Var sub(Tape<T>& t, Var a, Var b);      // y = a - b
+template <typename T> Var mul(Tape<T>& t, Var a, Var b);      // y = a b
+template <typename T> Var div(Tape<T>& t, Var a, Var b);      // y = a / b
+template <typename T> Var minimum(Tape<T>& t, Var a, Var b);  // y = min(a, b), dy to a on ties
+template <typename T> Var maximum(Tape<T>& t, Var a, Var b);  // y = max(a, b), dy to a on ties
 template <typename T> Var neg(Tape<T>& t, Var x);                   // y = -x
 template <typename T> Var add_scalar(Tape<T>& t, Var x, double c);  // y = x + c
 template <typename T> Var mul_scalar(Tape<T>& t, Var x, double c);  // y = c x

@@ -1,5 +1,7 @@
-// Elementwise ops: binary ops with broadcasting, and unary maps.
-// Shapes: a (R, C) seen as a matrix; b as a, a scalar, a row (C) or a column (R, 1).
+// Elementwise ops: binary ops with broadcasting (the rule is stated in ops.hpp), and unary maps.
+// Shapes: y the broadcast result of a and b; (R, C) the matrix view of a when a already holds
+// y's elements (the fast paths); ext the extents of y padded in front to rank 4.
+#include <algorithm>
 #include <cmath>
 
 #include "autograd/ops.hpp"
@@ -8,145 +10,225 @@ namespace orthorl::autograd {
 
 namespace {
 
-// How b is broadcast against a.
-enum Bcast { kSame = 0, kScalar = 1, kRow = 2, kCol = 3 };
+// How the elements of a and b meet in y. The fast paths take a that holds y's elements and b
+// with the same elements, one scalar, a row of C or a column of R; kStrided is every other case.
+enum Bcast { kSame = 0, kScalar = 1, kRow = 2, kCol = 3, kStrided = 4 };
 
-Bcast broadcast_mode(const char* op, const Shape& a, const Shape& b, int rows, int cols) {
-  if (a == b) return kSame;
-  const int64_t nb = b.numel();
-  if (nb == 1) return kScalar;
-  if (nb == cols && (b.rank == 1 || (b.rank == 2 && b[0] == 1))) return kRow;
-  if (nb == rows && b.rank == 2 && b[1] == 1 && a.rank == 2) return kCol;
-  throw std::invalid_argument(std::string(op) + ": " + a.str() + " and " + b.str() +
-                              " do not broadcast; accepted for b: " + a.str() + ", a scalar, (" +
-                              std::to_string(cols) + ") or (1," + std::to_string(cols) +
-                              ") row, (" + std::to_string(rows) + ",1) column");
+struct Pairing {
+  Shape y;  // the result's shape
+  int mode = kSame;
+  int rows = 1, cols = 1;              // a as (R, C), for the fast paths
+  std::array<int, 4> ext{1, 1, 1, 1};  // y's extents padded in front to rank 4
+  std::array<int64_t, 4> sa{}, sb{};   // a's and b's strides along ext, 0 where repeated
+};
+
+// Extent of s on the k-th axis counted from the last (k = 0), 1 beyond its rank.
+int trailing(const Shape& s, int k) { return k < s.rank ? s[s.rank - 1 - k] : 1; }
+
+// A rank-1 (N) facing an operand whose last two extents are (N, 1) is read as that column.
+Shape as_column(const Shape& v, const Shape& other) {
+  const bool column =
+      v.rank == 1 && other.rank >= 2 && trailing(other, 1) == v[0] && trailing(other, 0) == 1;
+  return column ? Shape{v[0], 1} : v;
 }
 
-// Calls f(ia, ib) for every element of a and the element of b broadcast onto it.
+// Row-major strides of s along the four padded axes of y, 0 on an axis where s has extent 1.
+std::array<int64_t, 4> strides(const Shape& s) {
+  std::array<int64_t, 4> st{};
+  int64_t step = 1;
+  for (int k = 0; k < 4; ++k) {
+    const int e = trailing(s, k);
+    st[3 - k] = e == 1 ? 0 : step;
+    step *= e;
+  }
+  return st;
+}
+
+// The result shape and the element pairing of a binary op, or a throw naming op and shapes.
+Pairing pairing(const char* op, const Shape& a, const Shape& b) {
+  const Shape ac = as_column(a, b), bc = as_column(b, a);
+  Pairing p;
+  p.y.rank = std::max(ac.rank, bc.rank);
+  for (int k = 0; k < p.y.rank; ++k) {
+    const int ea = trailing(ac, k), eb = trailing(bc, k);
+    if (ea != eb && ea != 1 && eb != 1)
+      throw std::invalid_argument(
+          std::string(op) + ": " + a.str() + " and " + b.str() + " do not broadcast (axis " +
+          std::to_string(-1 - k) + ": " + std::to_string(ea) + " and " + std::to_string(eb) +
+          "); accepted: on every axis, counted from the last, equal extents or one of them 1, " +
+          "and (N) with (N,1) as one column");
+    p.y.dims[p.y.rank - 1 - k] = ea == 1 ? eb : ea;
+  }
+  for (int k = 0; k < 4; ++k) p.ext[3 - k] = trailing(p.y, k);
+  // The fast paths: a holds y's elements, b is the same, a scalar, a row or a column of a.
+  const int64_t n = p.y.numel(), nb = b.numel();
+  p.mode = kStrided;
+  if (a.numel() == n) {
+    p.cols = trailing(a, 0);
+    p.rows = p.cols == 0 ? 0 : int(n / p.cols);
+    if (a == b) {
+      p.mode = kSame;
+    } else if (nb == 1) {
+      p.mode = kScalar;
+    } else if (nb == p.cols && (b.rank == 1 || (b.rank == 2 && b[0] == 1))) {
+      p.mode = kRow;
+    } else if (nb == p.rows && b.rank == 2 && b[1] == 1 && a.rank == 2) {
+      p.mode = kCol;
+    } else if (nb == n) {
+      p.mode = kSame;
+    }
+  }
+  p.sa = strides(ac);
+  p.sb = strides(bc);
+  return p;
+}
+
+// Calls f(iy, ia, ib) for every element of y, in order, with the elements of a and b it pairs.
 template <typename F>
-inline void for_each_pair(int rows, int cols, int mode, F&& f) {
-  switch (mode) {
+inline void for_each_pair(const Pairing& p, F&& f) {
+  const int rows = p.rows, cols = p.cols;
+  switch (p.mode) {
     case kSame:
-      for (int64_t i = 0, n = int64_t(rows) * cols; i < n; ++i) f(i, i);
+      for (int64_t i = 0, n = int64_t(rows) * cols; i < n; ++i) f(i, i, i);
       break;
     case kScalar:
-      for (int64_t i = 0, n = int64_t(rows) * cols; i < n; ++i) f(i, 0);
+      for (int64_t i = 0, n = int64_t(rows) * cols; i < n; ++i) f(i, i, 0);
       break;
     case kRow:
       for (int r = 0; r < rows; ++r)
-        for (int c = 0; c < cols; ++c) f(int64_t(r) * cols + c, c);
+        for (int c = 0; c < cols; ++c) f(int64_t(r) * cols + c, int64_t(r) * cols + c, c);
       break;
-    default:
+    case kCol:
       for (int r = 0; r < rows; ++r)
-        for (int c = 0; c < cols; ++c) f(int64_t(r) * cols + c, r);
+        for (int c = 0; c < cols; ++c) f(int64_t(r) * cols + c, int64_t(r) * cols + c, r);
       break;
+    default: {
+      const auto& e = p.ext;
+      int64_t iy = 0;
+      for (int i0 = 0; i0 < e[0]; ++i0)
+        for (int i1 = 0; i1 < e[1]; ++i1)
+          for (int i2 = 0; i2 < e[2]; ++i2) {
+            const int64_t ia = i0 * p.sa[0] + i1 * p.sa[1] + i2 * p.sa[2];
+            const int64_t ib = i0 * p.sb[0] + i1 * p.sb[1] + i2 * p.sb[2];
+            for (int i3 = 0; i3 < e[3]; ++i3, ++iy) f(iy, ia + i3 * p.sa[3], ib + i3 * p.sb[3]);
+          }
+      break;
+    }
   }
 }
 
-// Pushes a binary node: output shaped like a, the broadcast mode kept in n.i[0].
+// Pushes a binary node shaped like the broadcast result; p receives the pairing.
 template <typename T>
-Node<T>& push_binary(Tape<T>& t, const char* op, Var a, Var b) {
-  const TensorT<T>& x = t.value(a);
-  const int mode = broadcast_mode(op, x.shape(), t.value(b).shape(), x.rows(), x.cols());
+Node<T>& push_binary(Tape<T>& t, const char* op, Var a, Var b, Pairing& p) {
+  p = pairing(op, t.value(a).shape(), t.value(b).shape());
   Node<T>& n = t.push(op, {a, b});
-  n.value.resize(x.shape());
-  n.i[0] = mode;
+  n.value.resize(p.y);
   return n;
+}
+
+// The pairing of a binary node, recomputed from its inputs' shapes in backward.
+template <typename T>
+Pairing pairing_of(const Tape<T>& t, const Node<T>& n) {
+  return pairing(n.op, t.value({n.in[0]}).shape(), t.value({n.in[1]}).shape());
 }
 
 }  // namespace
 
-// y = a + b;  da += dy,  db += reduce(dy)
+// y = a + b;  da += sum_rep dy,  db += sum_rep dy (sum_rep: over the axes an input is repeated)
 template <typename T>
 Var add(Tape<T>& t, Var a, Var b) {
-  Node<T>& n = push_binary(t, "add", a, b);
+  Pairing p;
+  Node<T>& n = push_binary(t, "add", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
   T* py = n.value.data();
-  for_each_pair(n.value.rows(), n.value.cols(), n.i[0],
-                [&](int64_t ia, int64_t ib) { py[ia] = pa[ia] + pb[ib]; });
+  for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) { py[iy] = pa[ia] + pb[ib]; });
   n.backward = [](Tape<T>& t, Node<T>& n) {
+    const Pairing p = pairing_of(t, n);
     const T* g = n.grad.data();
-    if (t.requires_grad({n.in[0]})) t.grad({n.in[0]}).array() += n.grad.array();
+    if (t.requires_grad({n.in[0]})) {
+      T* da = t.grad({n.in[0]}).data();
+      for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t) { da[ia] += g[iy]; });
+    }
     if (t.requires_grad({n.in[1]})) {
       T* db = t.grad({n.in[1]}).data();
-      for_each_pair(n.value.rows(), n.value.cols(), n.i[0],
-                    [&](int64_t ia, int64_t ib) { db[ib] += g[ia]; });
+      for_each_pair(p, [&](int64_t iy, int64_t, int64_t ib) { db[ib] += g[iy]; });
     }
   };
   return Var{t.size() - 1};
 }
 
-// y = a - b;  da += dy,  db -= reduce(dy)
+// y = a - b;  da += sum_rep dy,  db -= sum_rep dy
 template <typename T>
 Var sub(Tape<T>& t, Var a, Var b) {
-  Node<T>& n = push_binary(t, "sub", a, b);
+  Pairing p;
+  Node<T>& n = push_binary(t, "sub", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
   T* py = n.value.data();
-  for_each_pair(n.value.rows(), n.value.cols(), n.i[0],
-                [&](int64_t ia, int64_t ib) { py[ia] = pa[ia] - pb[ib]; });
+  for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) { py[iy] = pa[ia] - pb[ib]; });
   n.backward = [](Tape<T>& t, Node<T>& n) {
+    const Pairing p = pairing_of(t, n);
     const T* g = n.grad.data();
-    if (t.requires_grad({n.in[0]})) t.grad({n.in[0]}).array() += n.grad.array();
+    if (t.requires_grad({n.in[0]})) {
+      T* da = t.grad({n.in[0]}).data();
+      for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t) { da[ia] += g[iy]; });
+    }
     if (t.requires_grad({n.in[1]})) {
       T* db = t.grad({n.in[1]}).data();
-      for_each_pair(n.value.rows(), n.value.cols(), n.i[0],
-                    [&](int64_t ia, int64_t ib) { db[ib] -= g[ia]; });
+      for_each_pair(p, [&](int64_t iy, int64_t, int64_t ib) { db[ib] -= g[iy]; });
     }
   };
   return Var{t.size() - 1};
 }
 
-// y = a b;  da += dy b,  db += reduce(dy a)
+// y = a b;  da += sum_rep dy b,  db += sum_rep dy a
 template <typename T>
 Var mul(Tape<T>& t, Var a, Var b) {
-  Node<T>& n = push_binary(t, "mul", a, b);
+  Pairing p;
+  Node<T>& n = push_binary(t, "mul", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
   T* py = n.value.data();
-  for_each_pair(n.value.rows(), n.value.cols(), n.i[0],
-                [&](int64_t ia, int64_t ib) { py[ia] = pa[ia] * pb[ib]; });
+  for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) { py[iy] = pa[ia] * pb[ib]; });
   n.backward = [](Tape<T>& t, Node<T>& n) {
+    const Pairing p = pairing_of(t, n);
     const T* g = n.grad.data();
     const T* pa = t.value({n.in[0]}).data();
     const T* pb = t.value({n.in[1]}).data();
-    const int rows = n.value.rows(), cols = n.value.cols();
     if (t.requires_grad({n.in[0]})) {
       T* da = t.grad({n.in[0]}).data();
-      for_each_pair(rows, cols, n.i[0], [&](int64_t ia, int64_t ib) { da[ia] += g[ia] * pb[ib]; });
+      for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) { da[ia] += g[iy] * pb[ib]; });
     }
     if (t.requires_grad({n.in[1]})) {
       T* db = t.grad({n.in[1]}).data();
-      for_each_pair(rows, cols, n.i[0], [&](int64_t ia, int64_t ib) { db[ib] += g[ia] * pa[ia]; });
+      for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) { db[ib] += g[iy] * pa[ia]; });
     }
   };
   return Var{t.size() - 1};
 }
 
-// y = a / b;  da += dy / b,  db += reduce(-dy y / b)
+// y = a / b;  da += sum_rep dy / b,  db -= sum_rep dy y / b
 template <typename T>
 Var div(Tape<T>& t, Var a, Var b) {
-  Node<T>& n = push_binary(t, "div", a, b);
+  Pairing p;
+  Node<T>& n = push_binary(t, "div", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
   T* py = n.value.data();
-  for_each_pair(n.value.rows(), n.value.cols(), n.i[0],
-                [&](int64_t ia, int64_t ib) { py[ia] = pa[ia] / pb[ib]; });
+  for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) { py[iy] = pa[ia] / pb[ib]; });
   n.backward = [](Tape<T>& t, Node<T>& n) {
+    const Pairing p = pairing_of(t, n);
     const T* g = n.grad.data();
     const T* pb = t.value({n.in[1]}).data();
     const T* py = n.value.data();
-    const int rows = n.value.rows(), cols = n.value.cols();
     if (t.requires_grad({n.in[0]})) {
       T* da = t.grad({n.in[0]}).data();
-      for_each_pair(rows, cols, n.i[0], [&](int64_t ia, int64_t ib) { da[ia] += g[ia] / pb[ib]; });
+      for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) { da[ia] += g[iy] / pb[ib]; });
     }
     if (t.requires_grad({n.in[1]})) {
       T* db = t.grad({n.in[1]}).data();
-      for_each_pair(rows, cols, n.i[0],
-                    [&](int64_t ia, int64_t ib) { db[ib] -= g[ia] * py[ia] / pb[ib]; });
+      for_each_pair(p, [&](int64_t iy, int64_t, int64_t ib) { db[ib] -= g[iy] * py[iy] / pb[ib]; });
     }
   };
   return Var{t.size() - 1};
@@ -154,35 +236,35 @@ Var div(Tape<T>& t, Var a, Var b) {
 
 namespace {
 
-// y = min(a, b) or max(a, b) of equal shapes; the gradient goes to the selected input (a on ties).
+// y = min(a, b) or max(a, b) with broadcasting; the gradient goes to the selected input, to a
+// on ties. Values are std::min / std::max, as Eigen's min() and max() compute them.
 template <typename T, bool kMax>
 Var select(Tape<T>& t, Var a, Var b, const char* op) {
-  const TensorT<T>& x = t.value(a);
-  const TensorT<T>& z = t.value(b);
-  ORTHORL_CHECK(x.shape() == z.shape(),
-                std::string(op) + ": " + x.shape().str() + " and " + z.shape().str() +
-                    " differ; accepted: equal shapes");
-  Node<T>& n = t.push(op, {a, b});
-  n.value.resize(x.shape());
-  if constexpr (kMax) {
-    n.value.array() = x.array().max(z.array());
-  } else {
-    n.value.array() = x.array().min(z.array());
-  }
+  Pairing p;
+  Node<T>& n = push_binary(t, op, a, b, p);
+  const T* pa = t.value(a).data();
+  const T* pb = t.value(b).data();
+  T* py = n.value.data();
+  for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) {
+    py[iy] = kMax ? std::max(pa[ia], pb[ib]) : std::min(pa[ia], pb[ib]);
+  });
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    const auto xa = t.value({n.in[0]}).array();
-    const auto za = t.value({n.in[1]}).array();
-    // The gradient goes to a where a is selected (a on ties), to b elsewhere; no temporaries.
-    auto route = [&](const auto& pick_a) {
-      if (t.requires_grad({n.in[0]}))
-        t.grad({n.in[0]}).array() += pick_a.select(n.grad.array(), T(0));
-      if (t.requires_grad({n.in[1]}))
-        t.grad({n.in[1]}).array() += pick_a.select(T(0), n.grad.array());
-    };
-    if constexpr (kMax) {
-      route(xa >= za);
-    } else {
-      route(xa <= za);
+    const Pairing p = pairing_of(t, n);
+    const T* g = n.grad.data();
+    const T* pa = t.value({n.in[0]}).data();
+    const T* pb = t.value({n.in[1]}).data();
+    auto picks_a = [](T u, T v) { return kMax ? u >= v : u <= v; };
+    if (t.requires_grad({n.in[0]})) {
+      T* da = t.grad({n.in[0]}).data();
+      for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) {
+        da[ia] += picks_a(pa[ia], pb[ib]) ? g[iy] : T(0);
+      });
+    }
+    if (t.requires_grad({n.in[1]})) {
+      T* db = t.grad({n.in[1]}).data();
+      for_each_pair(p, [&](int64_t iy, int64_t ia, int64_t ib) {
+        db[ib] += picks_a(pa[ia], pb[ib]) ? T(0) : g[iy];
+      });
     }
   };
   return Var{t.size() - 1};

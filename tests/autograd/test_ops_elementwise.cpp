@@ -31,13 +31,106 @@ TEST_CASE("broadcasting works on a single row and a single column") {
                  {random_tensor(Shape{4, 1}, 3), random_tensor(Shape{4, 1}, 4, 0.5, 2)});
 }
 
+// Every binary elementwise op, for one gradcheck line per broadcast case.
+const std::vector<std::pair<const char*, Var (*)(T64&, Var, Var)>> kBinaryOps = {
+    {"add", add<double>}, {"sub", sub<double>},         {"mul", mul<double>},
+    {"div", div<double>}, {"minimum", minimum<double>}, {"maximum", maximum<double>}};
+
+TEST_CASE("every binary op broadcasts either operand by NumPy's rule, gradients included") {
+  // a in +-[0.2, 1], b in [-0.15, 0.15] + 1.5 for div: no ties for minimum and maximum, no zero
+  // divisor, and both inputs selected somewhere.
+  const std::vector<std::pair<Shape, Shape>> cases = {
+      {Shape{1}, Shape{3, 4}},       {Shape{4}, Shape{3, 4}},
+      {Shape{3, 1}, Shape{3, 4}},    {Shape{1, 4}, Shape{3, 4}},
+      {Shape{3, 1}, Shape{1, 4}},    {Shape{2, 3, 4}, Shape{3, 1}},
+      {Shape{2, 1, 4}, Shape{3, 1}}, {Shape{2, 3, 4}, Shape{3, 4}},
+      {Shape{4}, Shape{3, 1}},       {Shape{2, 1, 3, 1}, Shape{4, 1, 2}}};
+  int seed = 11;
+  for (const auto& [sa, sb] : cases) {
+    for (const auto& [name, op] : kBinaryOps) {
+      CAPTURE(name);
+      CAPTURE(sa.str());
+      CAPTURE(sb.str());
+      const bool divides = std::string(name) == "div";
+      const auto x = random_tensor(sa, seed++, -1, 1, 0.2);
+      auto y = random_tensor(sb, seed++, -0.15, 0.15);
+      if (divides) y.array() += 1.5;
+      check_gradient([op](T64& t, const V& v) { return op(t, v[0], v[1]); }, {x, y});
+      check_gradient([op](T64& t, const V& v) { return op(t, v[1], v[0]); }, {x, y});
+    }
+  }
+}
+
+TEST_CASE("a rank-1 (N) and an (N, 1) combine as one column of N values, in either order") {
+  int seed = 41;
+  for (const auto& [name, op] : kBinaryOps) {
+    CAPTURE(name);
+    const auto x = random_tensor(Shape{5}, seed++, -1, 1, 0.2);
+    const auto y = random_tensor(Shape{5, 1}, seed++, 1.35, 1.65);
+    check_gradient([op](T64& t, const V& v) { return op(t, v[0], v[1]); }, {x, y});
+    check_gradient([op](T64& t, const V& v) { return op(t, v[1], v[0]); }, {x, y});
+    // Shapes, and that element i meets element i (not an outer product).
+    T64 t;
+    const Var a = t.leaf(x), b = t.leaf(y);
+    const Var ab = op(t, a, b), ba = op(t, b, a);
+    CHECK(t.value(ab).shape() == Shape{5, 1});
+    CHECK(t.value(ba).shape() == Shape{5, 1});
+    T64 ref;
+    Tensor64 col = x;
+    col.reshape(Shape{5, 1});
+    CHECK(t.value(ab).identical(ref.value(op(ref, ref.leaf(col), ref.leaf(y)))));
+  }
+}
+
+TEST_CASE("broadcast result shapes follow the documented rule") {
+  auto shape_of = [](const Shape& sa, const Shape& sb) {
+    Tape<float> t;
+    const Tensor a(sa), b(sb);
+    return t.value(add(t, t.leaf(a), t.leaf(b))).shape();
+  };
+  CHECK(shape_of(Shape{3, 4}, Shape{4}) == Shape{3, 4});
+  CHECK(shape_of(Shape{4}, Shape{3, 4}) == Shape{3, 4});
+  CHECK(shape_of(Shape{3, 1}, Shape{1, 4}) == Shape{3, 4});
+  CHECK(shape_of(Shape{2, 3, 4}, Shape{3, 1}) == Shape{2, 3, 4});
+  CHECK(shape_of(Shape{6}, Shape{6, 1}) == Shape{6, 1});
+  CHECK(shape_of(Shape{6}, Shape{2, 6, 1}) == Shape{2, 6, 1});
+  CHECK(shape_of(Shape{4}, Shape{3, 1}) == Shape{3, 4});  // M != N: NumPy's outer form
+  CHECK(shape_of(Shape{4}, Shape{1, 4}) == Shape{1, 4});
+  CHECK(shape_of(Shape{4}, Shape{1}) == Shape{4});
+  CHECK(shape_of(Shape{1}, Shape{1, 1}) == Shape{1, 1});
+}
+
+TEST_CASE("the PPO clipped surrogate takes a ratio of (N) or (N, 1) with advantages (N, 1)") {
+  // L = mean min(r A, clamp(r, 0.8, 1.2) A); r away from the clip bounds.
+  auto surrogate = [](T64& t, const V& v) {
+    const Var unclipped = mul(t, v[0], v[1]);
+    const Var clipped = mul(t, clamp(t, v[0], 0.8, 1.2), v[1]);
+    return mean(t, minimum(t, unclipped, clipped));
+  };
+  auto ratio = random_tensor(Shape{8}, 51, 0.6, 1.4);
+  for (int64_t i = 0; i < ratio.numel(); ++i)
+    if (std::abs(ratio[i] - 0.8) < 0.03 || std::abs(ratio[i] - 1.2) < 0.03) ratio[i] = 1.0;
+  const auto adv = random_tensor(Shape{8, 1}, 52, -1, 1, 0.1);
+  check_gradient(surrogate, {ratio, adv});
+  Tensor64 ratio_col = ratio;
+  ratio_col.reshape(Shape{8, 1});
+  check_gradient(surrogate, {ratio_col, adv});
+}
+
 TEST_CASE("incompatible broadcast shapes are refused with both shapes named") {
   Tape<float> t;
   Tensor a(Shape{3, 4}), b(Shape{5});
   Var va = t.leaf(a), vb = t.leaf(b);
   CHECK_THROWS_WITH_AS(add(t, va, vb), doctest::Contains("(3,4) and (5)"), std::invalid_argument);
   Tensor c(Shape{3, 2});
-  CHECK_THROWS_WITH_AS(minimum(t, va, t.leaf(c)), doctest::Contains("minimum"),
+  CHECK_THROWS_WITH_AS(minimum(t, va, t.leaf(c)), doctest::Contains("minimum: (3,4) and (3,2)"),
+                       std::invalid_argument);
+  // (N) against (N, 2): the trailing extents N and 2 differ, and only (N, 1) is a column.
+  Tensor d(Shape{3}), e(Shape{3, 2});
+  CHECK_THROWS_WITH_AS(maximum(t, t.leaf(d), t.leaf(e)),
+                       doctest::Contains("maximum: (3) and (3,2)"), std::invalid_argument);
+  Tensor f(Shape{2, 3, 4}), g(Shape{2, 4});
+  CHECK_THROWS_WITH_AS(div(t, t.leaf(f), t.leaf(g)), doctest::Contains("div: (2,3,4) and (2,4)"),
                        std::invalid_argument);
 }
 
