@@ -8,6 +8,7 @@
 // All ops exist for float (training) and double (gradient checks, theory).
 #pragma once
 
+#include <initializer_list>
 #include <span>
 
 #include "autograd/tape.hpp"
@@ -67,6 +68,9 @@ template <typename T> Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu = fa
 // ---- shape (ops_shape.cpp) ----
 template <typename T> Var reshape(Tape<T>& t, Var x, const Shape& s);  // same elements
 template <typename T> Var flatten(Tape<T>& t, Var x);                  // (N, ...) -> (N, rest)
+// y = x with its axes reordered: y.dim(k) = x.dim(axes[k]), rank <= 4; every axis once.
+// permute(t, x, {0, 3, 1, 2}): (N, H, W, C) -> (N, C, H, W), the layout conv2d takes.
+template <typename T> Var permute(Tape<T>& t, Var x, std::initializer_list<int> axes);
 template <typename T> Var concat(Tape<T>& t, Var a, Var b);            // (N,A),(N,B) -> (N,A+B)
 template <typename T> Var slice_rows(Tape<T>& t, Var x, int begin, int end);  // rows [b, e)
 template <typename T> Var gather(Tape<T>& t, Var x, std::span<const int> cols);  // y_i = x_i,c_i

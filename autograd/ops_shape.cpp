@@ -1,8 +1,37 @@
-// Shape ops: reshape, flatten, concat, row slices, per-row gather, stop_gradient.
-// Shapes: N = rows (batch), A, B = column counts.
+// Shape ops: reshape, flatten, permute, concat, row slices, per-row gather, stop_gradient.
+// Shapes: N = rows (batch), A, B = column counts; H, W, C = image height, width, channels.
 #include "autograd/ops.hpp"
 
 namespace orthorl::autograd {
+
+namespace {
+
+// Calls f(iy, ix) for every element of y = permute(x, perm), in y's order, with the element of
+// x it copies: y's axis k is x's axis perm[k]. Axes are padded in front to rank 4.
+template <typename F>
+void for_each_permuted(const Shape& xs, const std::array<int, 6>& perm, F&& f) {
+  std::array<int64_t, 4> xstride{};
+  int64_t step = 1;
+  for (int k = xs.rank - 1; k >= 0; --k) {
+    xstride[k] = step;
+    step *= xs[k];
+  }
+  std::array<int, 4> e{1, 1, 1, 1};
+  std::array<int64_t, 4> st{};
+  for (int k = 0, pad = 4 - xs.rank; k < xs.rank; ++k) {
+    e[pad + k] = xs[perm[k]];
+    st[pad + k] = xstride[perm[k]];
+  }
+  int64_t iy = 0;
+  for (int i0 = 0; i0 < e[0]; ++i0)
+    for (int i1 = 0; i1 < e[1]; ++i1)
+      for (int i2 = 0; i2 < e[2]; ++i2) {
+        const int64_t base = i0 * st[0] + i1 * st[1] + i2 * st[2];
+        for (int i3 = 0; i3 < e[3]; ++i3, ++iy) f(iy, base + i3 * st[3]);
+      }
+}
+
+}  // namespace
 
 // y = x under shape s (same elements in the same order);  dx += dy
 template <typename T>
@@ -23,6 +52,44 @@ Var flatten(Tape<T>& t, Var x) {
   const Shape& s = t.value(x).shape();
   ORTHORL_CHECK(s.rank >= 1, "flatten: needs rank >= 1, got " + s.str());
   return reshape(t, x, Shape{s[0], int(s.numel() / std::max(1, s[0]))});
+}
+
+// y = x with its axes reordered, y.dim(k) = x.dim(axes[k]);  dx += dy moved back
+template <typename T>
+Var permute(Tape<T>& t, Var x, std::initializer_list<int> axes) {
+  const TensorT<T>& v = t.value(x);
+  const Shape& s = v.shape();
+  std::array<int, 6> perm{};
+  std::array<bool, 4> seen{};
+  bool ok = int(axes.size()) == s.rank;
+  for (int k = 0; int a : axes) {
+    ok = ok && a >= 0 && a < s.rank && !seen[a];
+    if (!ok) break;
+    seen[a] = true;
+    perm[k++] = a;
+  }
+  if (!ok) {
+    std::string list;
+    for (int a : axes) list += (list.empty() ? "" : ",") + std::to_string(a);
+    throw std::invalid_argument("permute: axes {" + list + "} for " + s.str() +
+                                "; accepted: each of 0.." + std::to_string(s.rank - 1) +
+                                " exactly once");
+  }
+  Shape ys = s;
+  for (int k = 0; k < s.rank; ++k) ys.dims[k] = s[perm[k]];
+  Node<T>& n = t.push("permute", {x});
+  n.i = perm;
+  n.value.resize(ys);
+  const T* px = v.data();
+  T* py = n.value.data();
+  for_each_permuted(s, perm, [&](int64_t iy, int64_t ix) { py[iy] = px[ix]; });
+  n.backward = [](Tape<T>& t, Node<T>& n) {
+    const T* g = n.grad.data();
+    T* dx = t.grad({n.in[0]}).data();
+    for_each_permuted(t.value({n.in[0]}).shape(), n.i,
+                      [&](int64_t iy, int64_t ix) { dx[ix] += g[iy]; });
+  };
+  return Var{t.size() - 1};
 }
 
 // y = [a, b] along columns: (N,A), (N,B) -> (N, A+B);  da += dy[:, :A],  db += dy[:, A:]
@@ -101,6 +168,7 @@ Var stop_gradient(Tape<T>& t, Var x) {
 #define ORTHORL_INSTANTIATE(T)                                        \
   template Var reshape<T>(Tape<T>&, Var, const Shape&);               \
   template Var flatten<T>(Tape<T>&, Var);                             \
+  template Var permute<T>(Tape<T>&, Var, std::initializer_list<int>); \
   template Var concat<T>(Tape<T>&, Var, Var);                         \
   template Var slice_rows<T>(Tape<T>&, Var, int, int);                \
   template Var gather<T>(Tape<T>&, Var, std::span<const int>);        \

@@ -12,6 +12,17 @@ TEST_CASE("shape op gradients match finite differences") {
   const auto x = random_tensor(Shape{2, 3, 4}, 31);
   check_gradient([](T64& t, const V& v) { return reshape(t, v[0], Shape{6, 4}); }, {x});
   check_gradient([](T64& t, const V& v) { return flatten(t, v[0]); }, {x});
+  check_gradient(
+      [](T64& t, const V& v) {
+        return permute(t, v[0], {0, 3, 1, 2});
+      },
+      {random_tensor(Shape{2, 3, 4, 5}, 35)});
+  check_gradient([](T64& t, const V& v) { return permute(t, v[0], {2, 0, 1}); }, {x});
+  check_gradient(
+      [](T64& t, const V& v) {
+        return permute(t, v[0], {1, 0});
+      },
+      {random_tensor(Shape{3, 5}, 36)});
   const auto a = random_tensor(Shape{3, 2}, 32), b = random_tensor(Shape{3, 5}, 33);
   check_gradient([](T64& t, const V& v) { return concat(t, v[0], v[1]); }, {a, b});
   check_gradient([](T64& t, const V& v) { return slice_rows(t, v[0], 1, 3); }, {b});
@@ -30,6 +41,37 @@ TEST_CASE("gather picks one column per row and rejects bad indices") {
                        std::invalid_argument);
   CHECK_THROWS_AS(slice_rows(t, t.leaf(q), 1, 5), std::invalid_argument);
   CHECK_THROWS_AS(reshape(t, t.leaf(q), Shape{4}), std::invalid_argument);
+}
+
+TEST_CASE("permute turns HWC observations into the CHW layout conv2d takes") {
+  // x (N, H, W, C) with x[n, h, w, c] = 1000 n + 100 h + 10 w + c.
+  const int n = 2, h = 3, w = 4, c = 5;
+  Tensor x(Shape{n, h, w, c});
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < h; ++b)
+      for (int d = 0; d < w; ++d)
+        for (int e = 0; e < c; ++e)
+          x[((a * h + b) * w + d) * c + e] = 1000 * a + 100 * b + 10 * d + e;
+  Tape<float> t;
+  const Tensor& y = t.value(permute(t, t.leaf(x), {0, 3, 1, 2}));
+  REQUIRE(y.shape() == Shape{n, c, h, w});
+  for (int a = 0; a < n; ++a)
+    for (int e = 0; e < c; ++e)
+      for (int b = 0; b < h; ++b)
+        for (int d = 0; d < w; ++d)
+          CHECK(y[((a * c + e) * h + b) * w + d] == 1000 * a + 100 * b + 10 * d + e);
+}
+
+TEST_CASE("permute refuses axes that are not a permutation of the input's axes, naming them") {
+  Tape<float> t;
+  Tensor x(Shape{2, 3, 4});
+  CHECK_THROWS_WITH_AS(permute(t, t.leaf(x), {0, 2, 2}),
+                       doctest::Contains("permute: axes {0,2,2} for (2,3,4)"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(permute(t, t.leaf(x), {0, 1}),
+                       doctest::Contains("each of 0..2 exactly once"), std::invalid_argument);
+  CHECK_THROWS_AS(permute(t, t.leaf(x), {0, 1, 3}), std::invalid_argument);
+  CHECK_THROWS_AS(permute(t, t.leaf(x), {0, 1, -1}), std::invalid_argument);
 }
 
 TEST_CASE("stop_gradient passes values and blocks gradients") {
