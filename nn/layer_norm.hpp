@@ -14,6 +14,9 @@ struct LayerNormT {
 
   LayerNormT() = default;
   explicit LayerNormT(int features, double eps = 1e-5);
+  // A LayerNorm holding copies of gamma (F) and beta (F).
+  static LayerNormT from_tensors(const TensorT<T>& gamma, const TensorT<T>& beta,
+                                 double eps = 1e-5);
 
   Var forward(Tape<T>& t, Var x);
 

@@ -14,6 +14,9 @@ struct LinearT {
 
   LinearT() = default;
   LinearT(int in, int out, Init init, Rng& rng, double gain = 1.0);
+  // A Linear holding copies of weight (in, out) and bias (out). weight is (in, out), the
+  // transpose of PyTorch's nn.Linear.weight (out, in).
+  static LinearT from_tensors(const TensorT<T>& weight, const TensorT<T>& bias);
 
   Var forward(Tape<T>& t, Var x, bool relu = false);
   int in_features() const { return weight.value.dim(0); }
