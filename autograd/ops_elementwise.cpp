@@ -1,6 +1,6 @@
 // Elementwise ops: binary ops with broadcasting (the rule is stated in ops.hpp), and unary maps.
 // Shapes: y the broadcast result of a and b; (R, C) the matrix view of a when a already holds
-// y's elements (the fast paths); ext the extents of y padded in front to rank 4.
+// y's elements (the fast paths).
 #include <algorithm>
 #include <cmath>
 
@@ -17,9 +17,8 @@ enum Bcast { kSame = 0, kScalar = 1, kRow = 2, kCol = 3, kStrided = 4 };
 struct Pairing {
   Shape y;  // the result's shape
   int mode = kSame;
-  int rows = 1, cols = 1;              // a as (R, C), for the fast paths
-  std::array<int, 4> ext{1, 1, 1, 1};  // y's extents padded in front to rank 4
-  std::array<int64_t, 4> sa{}, sb{};   // a's and b's strides along ext, 0 where repeated
+  int rows = 1, cols = 1;  // fast paths: a as (R, C)
+  Shape a, b;              // kStrided: the operands' shapes, a rank-1 (N) read as (N, 1) if so
 };
 
 // Extent of s on the k-th axis counted from the last (k = 0), 1 beyond its rank.
@@ -44,28 +43,39 @@ std::array<int64_t, 4> strides(const Shape& s) {
   return st;
 }
 
-// The result shape and the element pairing of a binary op, or a throw naming op and shapes.
-Pairing pairing(const char* op, const Shape& a, const Shape& b) {
+// Throws: a and b do not broadcast, their extents ea and eb differing on the k-th last axis.
+[[noreturn]] void refuse(const char* op, const Shape& a, const Shape& b, int k, int ea, int eb) {
+  throw std::invalid_argument(
+      std::string(op) + ": " + a.str() + " and " + b.str() + " do not broadcast (axis " +
+      std::to_string(-1 - k) + ": " + std::to_string(ea) + " and " + std::to_string(eb) +
+      "); accepted: on every axis, counted from the last, equal extents or one of them 1, " +
+      "and (N) with (N,1) as one column");
+}
+
+// The result shape of a binary op by the rule in ops.hpp, or a throw naming op and shapes.
+Shape broadcast_shape(const char* op, const Shape& a, const Shape& b) {
+  if (a == b) return a;
   const Shape ac = as_column(a, b), bc = as_column(b, a);
-  Pairing p;
-  p.y.rank = std::max(ac.rank, bc.rank);
-  for (int k = 0; k < p.y.rank; ++k) {
+  Shape y;
+  y.rank = std::max(ac.rank, bc.rank);
+  for (int k = 0; k < y.rank; ++k) {
     const int ea = trailing(ac, k), eb = trailing(bc, k);
-    if (ea != eb && ea != 1 && eb != 1)
-      throw std::invalid_argument(
-          std::string(op) + ": " + a.str() + " and " + b.str() + " do not broadcast (axis " +
-          std::to_string(-1 - k) + ": " + std::to_string(ea) + " and " + std::to_string(eb) +
-          "); accepted: on every axis, counted from the last, equal extents or one of them 1, " +
-          "and (N) with (N,1) as one column");
-    p.y.dims[p.y.rank - 1 - k] = ea == 1 ? eb : ea;
+    if (ea != eb && ea != 1 && eb != 1) refuse(op, a, b, k, ea, eb);
+    y.dims[y.rank - 1 - k] = ea == 1 ? eb : ea;
   }
-  for (int k = 0; k < 4; ++k) p.ext[3 - k] = trailing(p.y, k);
+  return y;
+}
+
+// The result shape and the element pairing of a binary op.
+Pairing pairing(const char* op, const Shape& a, const Shape& b) {
+  Pairing p;
+  p.y = broadcast_shape(op, a, b);
   // The fast paths: a holds y's elements, b is the same, a scalar, a row or a column of a.
   const int64_t n = p.y.numel(), nb = b.numel();
   p.mode = kStrided;
   if (a.numel() == n) {
     p.cols = trailing(a, 0);
-    p.rows = p.cols == 0 ? 0 : int(n / p.cols);
+    for (int k = 1; k < a.rank; ++k) p.rows *= trailing(a, k);
     if (a == b) {
       p.mode = kSame;
     } else if (nb == 1) {
@@ -78,8 +88,11 @@ Pairing pairing(const char* op, const Shape& a, const Shape& b) {
       p.mode = kSame;
     }
   }
-  p.sa = strides(ac);
-  p.sb = strides(bc);
+  // Every other case walks y's padded axes with a stride per operand.
+  if (p.mode == kStrided) {
+    p.a = as_column(a, b);
+    p.b = as_column(b, a);
+  }
   return p;
 }
 
@@ -103,33 +116,50 @@ inline void for_each_pair(const Pairing& p, F&& f) {
         for (int c = 0; c < cols; ++c) f(int64_t(r) * cols + c, int64_t(r) * cols + c, r);
       break;
     default: {
-      const auto& e = p.ext;
+      // y's extents padded in front to rank 4, a's and b's strides along them.
+      const std::array<int, 4> e{trailing(p.y, 3), trailing(p.y, 2), trailing(p.y, 1),
+                                 trailing(p.y, 0)};
+      const std::array<int64_t, 4> sa = strides(p.a), sb = strides(p.b);
       int64_t iy = 0;
       for (int i0 = 0; i0 < e[0]; ++i0)
         for (int i1 = 0; i1 < e[1]; ++i1)
           for (int i2 = 0; i2 < e[2]; ++i2) {
-            const int64_t ia = i0 * p.sa[0] + i1 * p.sa[1] + i2 * p.sa[2];
-            const int64_t ib = i0 * p.sb[0] + i1 * p.sb[1] + i2 * p.sb[2];
-            for (int i3 = 0; i3 < e[3]; ++i3, ++iy) f(iy, ia + i3 * p.sa[3], ib + i3 * p.sb[3]);
+            const int64_t ia = i0 * sa[0] + i1 * sa[1] + i2 * sa[2];
+            const int64_t ib = i0 * sb[0] + i1 * sb[1] + i2 * sb[2];
+            for (int i3 = 0; i3 < e[3]; ++i3, ++iy) f(iy, ia + i3 * sa[3], ib + i3 * sb[3]);
           }
       break;
     }
   }
 }
 
-// Pushes a binary node shaped like the broadcast result; p receives the pairing.
+// The pairing of a binary op's inputs.
 template <typename T>
-Node<T>& push_binary(Tape<T>& t, const char* op, Var a, Var b, Pairing& p) {
-  p = pairing(op, t.value(a).shape(), t.value(b).shape());
+Pairing pairing_of(const Tape<T>& t, const char* op, Var a, Var b) {
+  return pairing(op, t.value(a).shape(), t.value(b).shape());
+}
+
+// Pushes a binary node shaped like the broadcast result; a fast path is kept in n.i.
+template <typename T>
+Node<T>& push_binary(Tape<T>& t, const char* op, Var a, Var b, const Pairing& p) {
   Node<T>& n = t.push(op, {a, b});
+  n.i[0] = p.mode;
+  n.i[1] = p.rows;
+  n.i[2] = p.cols;
   n.value.resize(p.y);
   return n;
 }
 
-// The pairing of a binary node, recomputed from its inputs' shapes in backward.
+// The pairing of a binary node in backward: a fast path as kept (its y is not needed), a
+// strided one recomputed from the inputs' shapes.
 template <typename T>
 Pairing pairing_of(const Tape<T>& t, const Node<T>& n) {
-  return pairing(n.op, t.value({n.in[0]}).shape(), t.value({n.in[1]}).shape());
+  if (n.i[0] == kStrided) return pairing_of(t, n.op, Var{n.in[0]}, Var{n.in[1]});
+  Pairing p;
+  p.mode = n.i[0];
+  p.rows = n.i[1];
+  p.cols = n.i[2];
+  return p;
 }
 
 }  // namespace
@@ -137,7 +167,7 @@ Pairing pairing_of(const Tape<T>& t, const Node<T>& n) {
 // y = a + b;  da += sum_rep dy,  db += sum_rep dy (sum_rep: over the axes an input is repeated)
 template <typename T>
 Var add(Tape<T>& t, Var a, Var b) {
-  Pairing p;
+  const Pairing p = pairing_of(t, "add", a, b);
   Node<T>& n = push_binary(t, "add", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
@@ -161,7 +191,7 @@ Var add(Tape<T>& t, Var a, Var b) {
 // y = a - b;  da += sum_rep dy,  db -= sum_rep dy
 template <typename T>
 Var sub(Tape<T>& t, Var a, Var b) {
-  Pairing p;
+  const Pairing p = pairing_of(t, "sub", a, b);
   Node<T>& n = push_binary(t, "sub", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
@@ -185,7 +215,7 @@ Var sub(Tape<T>& t, Var a, Var b) {
 // y = a b;  da += sum_rep dy b,  db += sum_rep dy a
 template <typename T>
 Var mul(Tape<T>& t, Var a, Var b) {
-  Pairing p;
+  const Pairing p = pairing_of(t, "mul", a, b);
   Node<T>& n = push_binary(t, "mul", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
@@ -211,7 +241,7 @@ Var mul(Tape<T>& t, Var a, Var b) {
 // y = a / b;  da += sum_rep dy / b,  db -= sum_rep dy y / b
 template <typename T>
 Var div(Tape<T>& t, Var a, Var b) {
-  Pairing p;
+  const Pairing p = pairing_of(t, "div", a, b);
   Node<T>& n = push_binary(t, "div", a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
@@ -240,7 +270,7 @@ namespace {
 // on ties. Values are std::min / std::max, as Eigen's min() and max() compute them.
 template <typename T, bool kMax>
 Var select(Tape<T>& t, Var a, Var b, const char* op) {
-  Pairing p;
+  const Pairing p = pairing_of(t, op, a, b);
   Node<T>& n = push_binary(t, op, a, b, p);
   const T* pa = t.value(a).data();
   const T* pb = t.value(b).data();
