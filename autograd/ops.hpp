@@ -3,12 +3,12 @@
 // and backward of an op are written together in one function (ops_<family>.cpp).
 //
 // Shapes: tensors are seen as (rows, cols) matrices, leading extents folded into rows.
-// Broadcasting (binary elementwise ops): b may have a's shape, be a scalar (numel 1), a row
-// ((C) or (1,C)) added to every row of a, or a column ((R,1)) added to every column of a.
+// Binary elementwise ops broadcast by the one rule stated at the top of their family below.
 // Reductions along an axis keep the reduced axis: axis 0 gives (1,C), axis 1 gives (R,1).
 // All ops exist for float (training) and double (gradient checks, theory).
 #pragma once
 
+#include <initializer_list>
 #include <span>
 
 #include "autograd/tape.hpp"
@@ -16,12 +16,26 @@
 namespace orthorl::autograd {
 
 // ---- elementwise (ops_elementwise.cpp) ----
-template <typename T> Var add(Tape<T>& t, Var a, Var b);      // y = a + b (b broadcast)
-template <typename T> Var sub(Tape<T>& t, Var a, Var b);      // y = a - b (b broadcast)
-template <typename T> Var mul(Tape<T>& t, Var a, Var b);      // y = a * b (b broadcast)
-template <typename T> Var div(Tape<T>& t, Var a, Var b);      // y = a / b (b broadcast)
-template <typename T> Var minimum(Tape<T>& t, Var a, Var b);  // y = min(a, b), same shape
-template <typename T> Var maximum(Tape<T>& t, Var a, Var b);  // y = max(a, b), same shape
+// Broadcasting, one rule for every binary elementwise op (add, sub, mul, div, minimum, maximum,
+// and the composites built on them, mse and huber), for either operand:
+// - NumPy's rule: the shapes are aligned at their last axis, a missing leading axis counts as 1,
+//   and on every axis the two extents are equal or one of them is 1, which is then repeated
+//   along the other. The result has the larger rank and on every axis the larger extent:
+//   (N,C) with (C), (1,C), (N,1), (1) or (1,1) gives (N,C); (N,1) with (1,C) gives (N,C);
+//   (B,N,C) with (N,1) gives (B,N,C); (1) with (N,C) gives (N,C).
+// - One deliberate difference from NumPy: a rank-1 (N) facing an operand whose last two
+//   extents are (N,1) is read as that column (N,1). So (N) with (N,1) gives (N,1), element by
+//   element, where NumPy would silently build the (N,N) outer product. Only equal N is read so:
+//   (N) with (M,1), M != N, follows NumPy and gives (M,N).
+// - Shapes that do not broadcast throw std::invalid_argument naming the op and both shapes.
+// Backward sums dy over the axes along which an input was repeated (sum_rep), so each gradient
+// has its input's shape.
+template <typename T> Var add(Tape<T>& t, Var a, Var b);      // y = a + b
+template <typename T> Var sub(Tape<T>& t, Var a, Var b);      // y = a - b
+template <typename T> Var mul(Tape<T>& t, Var a, Var b);      // y = a b
+template <typename T> Var div(Tape<T>& t, Var a, Var b);      // y = a / b
+template <typename T> Var minimum(Tape<T>& t, Var a, Var b);  // y = min(a, b), dy to a on ties
+template <typename T> Var maximum(Tape<T>& t, Var a, Var b);  // y = max(a, b), dy to a on ties
 template <typename T> Var neg(Tape<T>& t, Var x);                   // y = -x
 template <typename T> Var add_scalar(Tape<T>& t, Var x, double c);  // y = x + c
 template <typename T> Var mul_scalar(Tape<T>& t, Var x, double c);  // y = c x
@@ -32,7 +46,8 @@ template <typename T> Var log(Tape<T>& t, Var x);                   // y = ln x
 template <typename T> Var square(Tape<T>& t, Var x);                // y = x^2
 template <typename T> Var sqrt(Tape<T>& t, Var x);                  // y = sqrt(x)
 template <typename T> Var abs(Tape<T>& t, Var x);                   // y = |x|
-template <typename T> Var clamp(Tape<T>& t, Var x, double lo, double hi);  // y = min(max(x,lo),hi)
+// y = min(max(x, lo), hi); dy/dx = [lo <= x <= hi], bounds included (torch.clamp's backward).
+template <typename T> Var clamp(Tape<T>& t, Var x, double lo, double hi);
 
 // ---- reductions and normalisers (ops_reduce.cpp) ----
 template <typename T> Var sum(Tape<T>& t, Var x);                   // y = sum_ij x_ij, (1)
@@ -53,6 +68,9 @@ template <typename T> Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu = fa
 // ---- shape (ops_shape.cpp) ----
 template <typename T> Var reshape(Tape<T>& t, Var x, const Shape& s);  // same elements
 template <typename T> Var flatten(Tape<T>& t, Var x);                  // (N, ...) -> (N, rest)
+// y = x with its axes reordered: y.dim(k) = x.dim(axes[k]), rank <= 4; every axis once.
+// permute(t, x, {0, 3, 1, 2}): (N, H, W, C) -> (N, C, H, W), the layout conv2d takes.
+template <typename T> Var permute(Tape<T>& t, Var x, std::initializer_list<int> axes);
 template <typename T> Var concat(Tape<T>& t, Var a, Var b);            // (N,A),(N,B) -> (N,A+B)
 template <typename T> Var slice_rows(Tape<T>& t, Var x, int begin, int end);  // rows [b, e)
 template <typename T> Var gather(Tape<T>& t, Var x, std::span<const int> cols);  // y_i = x_i,c_i
