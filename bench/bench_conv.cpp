@@ -90,12 +90,8 @@ int main(int argc, char** argv) {
           benchmark::RegisterBenchmark(case_name(v, n, c, input_grad).c_str(), bm_conv, v, n, c,
                                        input_grad)
               ->Unit(benchmark::kMicrosecond);
-  // The reporter reads --benchmark_format before Initialize consumes it.
   orthorl::bench::MedianReporter reporter(argc, argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  if (!orthorl::bench::run_benchmarks(argc, argv, reporter)) return 1;
 
   // Permute's share of the conv from the medians: (permute + conv) / conv - 1, and permute / conv;
   // the verdict reads the second, the direct one (the first subtracts two close, noisy times).

@@ -159,12 +159,8 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(gemms_name(v).c_str(), bm_dqn_gemms, v)
         ->Unit(benchmark::kMicrosecond);
   }
-  // The reporter reads --benchmark_format before Initialize consumes it.
   orthorl::bench::MedianReporter reporter(argc, argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  if (!orthorl::bench::run_benchmarks(argc, argv, reporter)) return 1;
 
   // Summary from the medians of this run: time, FLOPs, floor at peak, ratios to the floor.
   std::FILE* out = reporter.summary_stream();

@@ -71,12 +71,8 @@ int main(int argc, char** argv) {
   for (const MatmulShape& s : kShapes)
     benchmark::RegisterBenchmark(shape_name(s).c_str(), bm_matmul, s)
         ->Unit(benchmark::kMicrosecond);
-  // The reporter reads --benchmark_format before Initialize consumes it.
   orthorl::bench::MedianReporter reporter(argc, argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  if (!orthorl::bench::run_benchmarks(argc, argv, reporter)) return 1;
 
   // Summary from the medians of this run.
   std::FILE* out = reporter.summary_stream();

@@ -92,12 +92,8 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(projection_name(d, k).c_str(), bm_projection, d, k)
           ->Unit(benchmark::kMicrosecond);
   }
-  // The reporter reads --benchmark_format before Initialize consumes it.
   orthorl::bench::MedianReporter reporter(argc, argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  if (!orthorl::bench::run_benchmarks(argc, argv, reporter)) return 1;
 
   // Ratio table from the medians: measured time ratio beside the FLOP ratio 2k / (3D).
   std::FILE* out = reporter.summary_stream();

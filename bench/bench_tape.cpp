@@ -61,12 +61,8 @@ BENCHMARK(BM_TapeAddChain_forward_backward);
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The reporter reads --benchmark_format before Initialize consumes it.
   orthorl::bench::MedianReporter reporter(argc, argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  if (!orthorl::bench::run_benchmarks(argc, argv, reporter)) return 1;
 
   // Nanoseconds per op from the medians (the two leaves are counted in, not subtracted).
   std::FILE* out = reporter.summary_stream();

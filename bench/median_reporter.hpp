@@ -64,4 +64,15 @@ class MedianReporter : public benchmark::BenchmarkReporter {
   bool json_ = false;
 };
 
+// Runs every registered benchmark through reporter: Initialize, the check for unrecognised
+// arguments, the runs, Shutdown. False when an argument was not recognised. (The reporter is made
+// before, because it reads --benchmark_format before Initialize consumes it.)
+inline bool run_benchmarks(int& argc, char** argv, MedianReporter& reporter) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return false;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return true;
+}
+
 }  // namespace orthorl::bench
