@@ -18,8 +18,8 @@ target_link_libraries(orthorl_envs PUBLIC orthorl::tensor)
 # Classic control must match Gymnasium bit for bit: no FMA contraction.
 set_source_files_properties(classic/cartpole.cpp classic/acrobot.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
-# CartPole's four Euler updates stay scalar: packed into one 4-wide add they made the next step's
+# CartPole's four Euler updates stay scalar: packed into one 4-wide add they make the next step's
 # theta, and so its sin and cos, wait for this step's x_dot at the end of the longest chain, and
-# consecutive steps ran one after another (47 ns a step instead of 24 to 25, bench_envs).
+# consecutive steps can no longer overlap in the pipeline (BM_Env_step/CartPole-v1 shows it).
 set_source_files_properties(classic/cartpole.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-tree-slp-vectorize")

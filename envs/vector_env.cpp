@@ -19,10 +19,9 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   team_ = std::make_unique<ThreadTeam>(num_threads > 0 ? num_threads : omp_get_max_threads());
   // Make the copies in order, each on the thread that will step it, block after block: its
   // memory then comes from that thread's malloc arena and never shares a cache line with a copy
-  // that another thread steps. Made by one thread, copies and their members land in chunks that
-  // earlier copies' temporaries freed, next to copies of the other block, and two threads
-  // stepping 32 Breakout copies each in lockstep took 4.2 instead of 3.2 us a step (scratch
-  // program, side by side).
+  // that another thread steps. Made by one thread, copies and their members would land in chunks
+  // that earlier copies' temporaries freed, next to copies of the other block, and two threads
+  // stepping their blocks in lockstep would contend for those shared lines at every step.
   envs_.resize(size_t(n));
   const int threads = team_->threads();
   std::exception_ptr failure;
@@ -95,8 +94,7 @@ void VectorEnv::step(std::span<const int> actions) {
   // Each block of copies steps into its slots, then publishes them. Block 0 steps its copies
   // from the top down, the others bottom up, so that two threads' hardware prefetchers, running
   // ahead of their streams, never run into the other block's rows and copies across the
-  // boundary they share: with both bottom up, the first third of block 1 ran up to 4 times
-  // slower (measured on two threads).
+  // boundary they share and pull away lines that the other thread is writing.
   team_->run_ranges(n, [this, actions](int begin, int end) {
     if (begin == 0) {
       for (int i = end - 1; i >= begin; --i) step_copy(i, actions[i]);

@@ -5,7 +5,7 @@
 // Seeding: reset(s) resets copy i with the seed Rng(s, Rng::kStreamEnv + i).next(), so every
 // copy owns its random stream; later resets of a copy continue its stream (reset without a seed).
 // Parallelism: the copies in contiguous blocks on a ThreadTeam (tensor/thread_team.hpp: OpenMP's
-// static schedule without its futex system calls, which cost more than a step of 64 cheap copies),
+// static schedule without its futex system calls, which can cost more than a step of all copies),
 // each copy writing only its own slots, so the results are the same bytes at any thread count.
 // Each copy is made (by the factory, in copy order) on the thread that steps it.
 // The thread count is fixed at construction; 0 takes OpenMP's default (OMP_NUM_THREADS).

@@ -2,13 +2,12 @@
 // such as one step of every copy in a vector env (a few microseconds of work in all).
 //
 // Why not `omp parallel for`: libgomp ends every barrier with a futex wake system call, whether
-// or not a thread sleeps, and a parallel region has two barriers. On the 2-core VM this was
-// measured on a system call costs 1.2 us, and an empty two-thread region over 64 items 3.6 us
-// (bench_envs BM_ForkJoin_openmp), more than 64 CartPole steps. Here the team's threads wait by
-// spinning for a while (kSpinRounds pause instructions) and only then sleep, and a run() wakes
-// sleepers only when there are any, so a fork and join is two cache-line hand-overs: 0.15 to
-// 0.74 us (BM_ForkJoin_team) when the team is busy, about one round trip between the two cores
-// at the time (BM_RoundTrip), which on that VM changed within minutes.
+// or not a thread sleeps, and a parallel region has two barriers. On a VM, where a system call
+// is slow, an empty two-thread region then costs more than a vector step of 64 CartPole copies
+// (bench_envs BM_ForkJoin_openmp). Here the team's threads wait by spinning for a while
+// (kSpinRounds pause instructions) and only then sleep, and a run() wakes sleepers only when
+// there are any, so a fork and join while the team is busy is two cache-line hand-overs
+// (BM_ForkJoin_team), about one round trip between the two cores (BM_RoundTrip): no system call.
 //
 // Schedule: run(n, f) splits [0, n) into threads() contiguous blocks, block t = [t n / T,
 // (t + 1) n / T), as OpenMP's schedule(static); the caller's thread runs block 0. Which thread
@@ -30,8 +29,8 @@ namespace orthorl {
 
 class ThreadTeam {
  public:
-  // Pause instructions a thread spins before it sleeps: 0.66 ms on the Zen 5 this was measured on,
-  // about as long as libgomp spins by default.
+  // Pause instructions a thread spins before it sleeps: long enough to stay awake between two
+  // vector steps of a training loop, about as long as libgomp spins by default.
   static constexpr int kSpinRounds = 1 << 15;
 
   // threads >= 1: the caller plus threads - 1 team threads, started here.
