@@ -1,11 +1,12 @@
 // Environment throughput. BM_Env_step/<id>: steps per second of each registered env on one
-// thread, the observation written every step, random actions drawn before the timed loop,
-// ended episodes reset without a seed. BM_VectorEnv_step/<id>/threads:T: env steps per second
-// of a VectorEnv of 64 copies on T threads (wall-clock time; the speed-up is the ratio of
-// the threads:2 and threads:1 rates). BM_ForkJoin/<how>: one two-thread parallel loop over 64
-// items that each store one int, on OpenMP (`omp parallel for`, libgomp) and on the ThreadTeam
-// VectorEnv steps on: the fixed cost of a parallel vector step. BM_RoundTrip: one cache-line
-// round trip between two threads, the floor under any fork and join.
+// thread, the observation written every step, random actions (indices, or a Box's floats)
+// drawn before the timed loop, ended episodes reset without a seed.
+// BM_VectorEnv_step/<id>/threads:T: env steps per second of a VectorEnv of 64 copies on T threads
+// (wall-clock time; the speed-up is the ratio of the threads:2 and threads:1 rates).
+// BM_ForkJoin/<how>: one two-thread parallel loop over 64 items that each store one int, on OpenMP
+// (`omp parallel for`, libgomp) and on the ThreadTeam VectorEnv steps on: the fixed cost of a
+// parallel vector step. BM_RoundTrip: one cache-line round trip between two threads, the floor
+// under any fork and join.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -26,47 +27,81 @@ namespace envs = orthorl::envs;
 constexpr int kActionRows = 1 << 12;  // pre-drawn actions, cycled through
 constexpr int kVectorCopies = 64;     // N of the vector env benchmark
 
-// count uniform random actions of an env with n actions.
-std::vector<int> draw_actions(int n, size_t count) {
+// count uniform random indices of a Discrete space.
+std::vector<int> draw_indices(const envs::Space& space, size_t count) {
   Rng rng(0, Rng::kStreamAgent);
   std::vector<int> a(count);
-  for (int& x : a) x = int(rng.integer(uint64_t(n)));
+  for (int& x : a) x = int(rng.integer(uint64_t(space.n)));
   return a;
 }
 
-void BM_Env_step(benchmark::State& state, const std::string& id) {
-  // Set up: the env, its observation buffer and the actions.
-  const envs::EnvPtr env = envs::make(id);
-  std::vector<float> obs(env->observation_space().numel());
-  const std::vector<int> actions = draw_actions(env->action_space().n, kActionRows);
-  env->reset(0, obs);
+// count uniform random actions of a Box space, numel floats each (Space::sample).
+std::vector<float> draw_floats(const envs::Space& space, size_t count) {
+  Rng rng(0, Rng::kStreamAgent);
+  const size_t a = size_t(space.numel());
+  std::vector<float> x(count * a);
+  for (size_t i = 0; i < count; ++i) space.sample(rng, std::span<float>(x).subspan(i * a, a));
+  return x;
+}
+
+// Timed: one step per iteration with action_of(row), resetting ended episodes.
+template <typename ActionOf>
+void time_steps(benchmark::State& state, envs::Env& env, std::vector<float>& obs,
+                const ActionOf& action_of) {
   size_t i = 0;
-  // Timed: one step per iteration, resetting ended episodes.
   for (auto _ : state) {
-    const envs::StepResult r = env->step(actions[i++ & (kActionRows - 1)], obs);
-    if (r.done()) env->reset(std::nullopt, obs);
+    const envs::StepResult r = env.step(action_of(i++ & (kActionRows - 1)), obs);
+    if (r.done()) env.reset(std::nullopt, obs);
     benchmark::DoNotOptimize(obs.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(int64_t(state.iterations()));
 }
 
-void BM_VectorEnv_step(benchmark::State& state, const std::string& id, int threads) {
-  // Set up: 64 copies and a block of actions per step.
-  envs::VectorEnv v(
-      kVectorCopies, [&id] { return envs::make(id); }, threads);
-  const std::vector<int> actions =
-      draw_actions(v.action_space().n, size_t(kActionRows) * kVectorCopies);
-  v.reset(0);
+void BM_Env_step(benchmark::State& state, const std::string& id) {
+  // Set up: the env, its observation buffer and the actions.
+  const envs::EnvPtr env = envs::make(id);
+  const envs::Space& space = env->action_space();
+  std::vector<float> obs(env->observation_space().numel());
+  env->reset(0, obs);
+  if (space.kind == envs::Space::Kind::kDiscrete) {
+    const std::vector<int> actions = draw_indices(space, kActionRows);
+    time_steps(state, *env, obs, [&actions](size_t r) { return actions[r]; });
+  } else {
+    const size_t a = size_t(space.numel());
+    const std::vector<float> actions = draw_floats(space, kActionRows);
+    time_steps(state, *env, obs, [&actions, a](size_t r) {
+      return std::span<const float>(actions).subspan(r * a, a);
+    });
+  }
+}
+
+// Timed: one vector step (64 env steps with autoreset) per iteration with row r of actions.
+template <typename T>
+void time_vector_steps(benchmark::State& state, envs::VectorEnv& v, const std::vector<T>& actions,
+                       size_t width) {
   size_t row = 0;
-  // Timed: one vector step (64 env steps with autoreset) per iteration.
   for (auto _ : state) {
     const size_t r = row++ & (kActionRows - 1);
-    v.step(std::span<const int>(actions).subspan(r * kVectorCopies, kVectorCopies));
+    v.step(std::span<const T>(actions).subspan(r * width, width));
     benchmark::DoNotOptimize(v.obs().data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * kVectorCopies);
+}
+
+void BM_VectorEnv_step(benchmark::State& state, const std::string& id, int threads) {
+  // Set up: 64 copies and a block of actions per step.
+  envs::VectorEnv v(
+      kVectorCopies, [&id] { return envs::make(id); }, threads);
+  const envs::Space& space = v.action_space();
+  v.reset(0);
+  const size_t rows = size_t(kActionRows) * kVectorCopies;
+  if (space.kind == envs::Space::Kind::kDiscrete) {
+    time_vector_steps(state, v, draw_indices(space, rows), kVectorCopies);
+  } else {
+    time_vector_steps(state, v, draw_floats(space, rows), size_t(kVectorCopies) * v.action_size());
+  }
 }
 void BM_ForkJoin_openmp(benchmark::State& state) {
   std::vector<int> slots(kVectorCopies);

@@ -4,6 +4,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,13 +18,14 @@
 #include "envs/random_policy.hpp"
 #include "envs/registry.hpp"
 #include "envs/trace.hpp"
+#include "tensor/error.hpp"
 
 namespace orthorl::cli {
 
 namespace {
 constexpr const char* kOptionHelp =
-    "env option key=value, repeatable: sticky_action_prob=P, actions=minimal|full, "
-    "difficulty_ramping=on|off, max_episode_steps=N (MinAtar only)";
+    "env option key=value, repeatable; MinAtar takes sticky_action_prob=P, actions=minimal|full, "
+    "difficulty_ramping=on|off, max_episode_steps=N; classic control takes none";
 
 // What every env subcommand takes: the id and its options.
 struct EnvArgs {
@@ -37,12 +39,19 @@ void add_env_args(CLI::App* sub, EnvArgs& a) {
   sub->add_option("--option,-o", a.options, kOptionHelp);
 }
 
-// env list: one line per id with its spaces.
+// A space as shape and dtype, with a Box's bounds (one interval when all elements share it).
+std::string describe(const envs::Space& space) {
+  if (space.kind == envs::Space::Kind::kDiscrete) return space.str();
+  return space.str() + " " + space.bounds_str();
+}
+
+// env list: two lines per id, its observation and its action space.
 void run_list() {
   for (const std::string& id : envs::registered_ids()) {
     const envs::EnvPtr env = envs::make(id);
-    std::printf("%-24s observation %-22s action %s\n", id.c_str(),
-                env->observation_space().str().c_str(), env->action_space().str().c_str());
+    std::printf("%-24s observation %s\n%-24s action      %s\n", id.c_str(),
+                describe(env->observation_space()).c_str(), "",
+                describe(env->action_space()).c_str());
   }
 }
 
@@ -50,14 +59,31 @@ void run_list() {
 struct TraceArgs {
   EnvArgs env;
   std::vector<double> state;
-  std::vector<int> actions;
+  std::vector<double> actions;
   uint64_t seed = 0;
 };
 
 void run_trace(const TraceArgs& a) {
+  // The actions as indices or as the floats of Box actions, as the env's action space takes them.
   const envs::EnvPtr env = a.env.make();
-  for (const envs::TraceStep& s : envs::trace(*env, a.state, a.actions, a.seed))
-    std::printf("%s\n", envs::to_json(s).c_str());
+  std::vector<envs::TraceStep> steps;
+  if (env->action_space().kind == envs::Space::Kind::kDiscrete) {
+    std::vector<int> indices;
+    for (double v : a.actions) {
+      if (!(v == std::floor(v) && std::abs(v) < 1e9)) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", v);
+        throw InputError("env trace: --actions " + std::string(text) + " is not an index; " +
+                         a.env.id + " has " + env->action_space().str() + " actions");
+      }
+      indices.push_back(int(v));
+    }
+    steps = envs::trace(*env, a.state, indices, a.seed);
+  } else {
+    const std::vector<float> floats(a.actions.begin(), a.actions.end());
+    steps = envs::trace(*env, a.state, floats, a.seed);
+  }
+  for (const envs::TraceStep& s : steps) std::printf("%s\n", envs::to_json(s).c_str());
 }
 
 // env stats: random-policy episode statistics as one JSON object.
@@ -71,7 +97,7 @@ struct StatsArgs {
 
 void run_stats(StatsArgs a) {
   if (a.policy != "random")
-    throw UsageError("env stats: unknown policy '" + a.policy + "'; accepted: random");
+    throw InputError("env stats: unknown policy '" + a.policy + "'; accepted: random");
   if (!a.actions.empty()) a.env.options.push_back("actions=" + a.actions);
   const envs::EnvPtr env = a.env.make();
   const envs::EpisodeStats s = envs::random_policy_stats(*env, a.episodes, a.seed);
@@ -199,11 +225,11 @@ struct PlayArgs {
 void run_play(const PlayArgs& p) {
   const EnvArgs& a = p.env;
   if (p.frame_ms < 10 || p.frame_ms > 5000)
-    throw UsageError("env play: --frame-ms must be in [10, 5000], got " +
+    throw InputError("env play: --frame-ms must be in [10, 5000], got " +
                      std::to_string(p.frame_ms));
   const envs::EnvPtr env = a.make();
   const auto* game = dynamic_cast<const envs::MinAtarEnv*>(env.get());
-  if (!game) throw UsageError("env play: " + a.id + " is not a MinAtar game");
+  if (!game) throw InputError("env play: " + a.id + " is not a MinAtar game");
   std::vector<float> obs(env->observation_space().numel());
   RawTerminal terminal;
   env->reset(p.seed, obs);
@@ -245,7 +271,10 @@ void add_env_command(CLI::App& app) {
   add_env_args(tr, trace->env);
   tr->add_option("--state", trace->state, "internal state v1,v2,... (classic control)")
       ->delimiter(',');
-  tr->add_option("--actions", trace->actions, "actions a1,a2,...")->delimiter(',')->required();
+  tr->add_option("--actions", trace->actions,
+                 "actions a1,a2,...: indices, or a Box action's floats one action after another")
+      ->delimiter(',')
+      ->required();
   tr->add_option("--seed", trace->seed, "reset seed")->capture_default_str();
   tr->callback([trace] { run_trace(*trace); });
 

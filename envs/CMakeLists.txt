@@ -1,12 +1,16 @@
 add_library(orthorl_envs
   env.cpp
+  env_options.cpp
   vector_env.cpp
   registry.cpp
   checker.cpp
   random_policy.cpp
   trace.cpp
+  classic/classic_checkpoint.cpp
   classic/cartpole.cpp
   classic/acrobot.cpp
+  classic/pendulum.cpp
+  minatar/minatar_options.cpp
   minatar/minatar_env.cpp
   minatar/breakout.cpp
   minatar/freeway.cpp
@@ -16,7 +20,7 @@ add_library(orthorl_envs
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor)
 # Classic control must match Gymnasium bit for bit: no FMA contraction.
-set_source_files_properties(classic/cartpole.cpp classic/acrobot.cpp PROPERTIES
+set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
 # CartPole's four Euler updates stay scalar: packed into one 4-wide add they make the next step's
 # theta, and so its sin and cos, wait for this step's x_dot at the end of the longest chain, and

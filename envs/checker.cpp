@@ -1,10 +1,12 @@
 #include "envs/checker.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "tensor/rng.hpp"
 
@@ -42,25 +44,42 @@ std::string num(double v) {
   return buf;
 }
 
-// Random actions are drawn from [0, n).
-int action_count(const Env& env) { return env.action_space().n; }
+// Actions of one env's action space, in a buffer of their own: random ones (Space::sample) and a
+// fixed one (index 0, or every element at its lower bound).
+class Actions {
+ public:
+  Actions(const Env& env, Rng rng)
+      : space_(env.action_space()), rng_(rng), box_(size_t(space_.numel())) {}
+  ActionView random() { return space_.sample(rng_, box_); }
+  ActionView fixed() {
+    if (space_.kind == Space::Kind::kDiscrete) return 0;
+    std::copy(space_.low.begin(), space_.low.end(), box_.begin());
+    return std::span<const float>(box_);
+  }
 
-// Step action 0 a few times, resetting ended episodes, so cross-episode state settles.
+ private:
+  const Space& space_;
+  Rng rng_;
+  std::vector<float> box_;
+};
+
+// Step the fixed action a few times, resetting ended episodes, so cross-episode state settles.
 void prime(Env& env, std::span<float> obs) {
+  Actions fixed(env, Rng(0));
   env.reset(std::nullopt, obs);
   for (int i = 0; i < kPrimeSteps; ++i)
-    if (env.step(0, obs).done()) env.reset(std::nullopt, obs);
+    if (env.step(fixed.fixed(), obs).done()) env.reset(std::nullopt, obs);
 }
 
 // reset(seed), then `steps` random actions, resetting ended episodes without a seed.
-Trajectory run(Env& env, uint64_t seed, int steps, Rng& actions) {
+Trajectory run(Env& env, uint64_t seed, int steps, Actions& actions) {
   std::vector<float> obs(env.observation_space().numel());
   prime(env, obs);
   Trajectory tr;
   env.reset(seed, obs);
   tr.obs.insert(tr.obs.end(), obs.begin(), obs.end());
   for (int t = 0; t < steps; ++t) {
-    const StepResult r = env.step(int(actions.integer(action_count(env))), obs);
+    const StepResult r = env.step(actions.random(), obs);
     tr.obs.insert(tr.obs.end(), obs.begin(), obs.end());
     tr.reward.push_back(r.reward);
     tr.terminated.push_back(r.terminated);
@@ -85,10 +104,24 @@ Outcome check_spaces(const Env& env) {
   Outcome res;
   const Space& a = env.action_space();
   const Space& o = env.observation_space();
-  if (a.kind != Space::Kind::kDiscrete || a.n <= 0) {
-    res.detail = "action space " + a.str() + " is not Discrete(n) with n > 0";
+  // Actions: Discrete(n > 0), or a float32 Box with finite bounds (so that it can be sampled).
+  if (a.kind == Space::Kind::kDiscrete && a.n <= 0) {
+    res.detail = "action space " + a.str() + " has no actions";
     return res;
   }
+  if (a.kind == Space::Kind::kBox) {
+    if (a.dtype != "float32" || a.shape.empty() || a.numel() <= 0) {
+      res.detail = "action space " + a.str() + " is not a non-empty float32 Box";
+      return res;
+    }
+    for (int i = 0; i < a.numel(); ++i)
+      if (!std::isfinite(a.low[i]) || !std::isfinite(a.high[i]) || a.low[i] > a.high[i]) {
+        res.detail = "action bounds at element " + std::to_string(i) + " are [" + num(a.low[i]) +
+                     ", " + num(a.high[i]) + "]";
+        return res;
+      }
+  }
+  // Observations: a non-empty float32 or bool Box with ordered bounds.
   if (o.kind != Space::Kind::kBox || o.shape.empty() || o.numel() <= 0) {
     res.detail = "observation space " + o.str() + " is not a non-empty Box";
     return res;
@@ -118,7 +151,7 @@ Outcome check_spaces(const Env& env) {
 
 Outcome check_same_seed(Env& env, const CheckOptions& opt) {
   Outcome res;
-  Rng a1(opt.seed, Rng::kStreamAgent), a2(opt.seed, Rng::kStreamAgent);
+  Actions a1(env, Rng(opt.seed, Rng::kStreamAgent)), a2(env, Rng(opt.seed, Rng::kStreamAgent));
   const Trajectory t1 = run(env, opt.seed, opt.trajectory_steps, a1);
   const Trajectory t2 = run(env, opt.seed, opt.trajectory_steps, a2);
   res.ok = t1 == t2;
@@ -129,7 +162,7 @@ Outcome check_same_seed(Env& env, const CheckOptions& opt) {
 
 Outcome check_different_seeds(Env& env, const CheckOptions& opt) {
   Outcome res;
-  Rng a1(opt.seed, Rng::kStreamAgent), a2(opt.seed, Rng::kStreamAgent);
+  Actions a1(env, Rng(opt.seed, Rng::kStreamAgent)), a2(env, Rng(opt.seed, Rng::kStreamAgent));
   const Trajectory t1 = run(env, opt.seed, opt.trajectory_steps, a1);
   const Trajectory t2 = run(env, opt.seed + 1, opt.trajectory_steps, a2);
   res.ok = !(t1 == t2);
@@ -142,12 +175,12 @@ Outcome check_obs_in_space(Env& env, const CheckOptions& opt) {
   Outcome res;
   const Space& space = env.observation_space();
   std::vector<float> obs(space.numel());
-  Rng actions(opt.seed + 2, Rng::kStreamAgent);
+  Actions actions(env, Rng(opt.seed + 2, Rng::kStreamAgent));
   env.reset(opt.seed + 2, obs);
   int episodes = 0;
   for (int t = 0; t <= opt.random_steps; ++t) {
     StepResult r;
-    if (t > 0) r = env.step(int(actions.integer(action_count(env))), obs);
+    if (t > 0) r = env.step(actions.random(), obs);
     const int bad = first_outside(space, obs);
     if (bad >= 0) {
       res.detail = "step " + std::to_string(t) + ": element " + std::to_string(bad) + " = " +
@@ -172,30 +205,45 @@ Outcome check_obs_in_space(Env& env, const CheckOptions& opt) {
 
 Outcome check_bad_actions(Env& env, const CheckOptions& opt) {
   Outcome res;
+  const Space& space = env.action_space();
   std::vector<float> obs(env.observation_space().numel());
   env.reset(opt.seed, obs);
-  for (int a : {-1, action_count(env)}) {
+  // Actions that no env of this action space accepts, each with how it reads in the detail.
+  std::vector<float> nan(size_t(space.numel()), std::numeric_limits<float>::quiet_NaN());
+  std::vector<float> too_many(size_t(space.numel()) + 1, 0.0f);
+  std::vector<std::pair<ActionView, std::string>> bad;
+  if (space.kind == Space::Kind::kDiscrete) {
+    bad = {{-1, "step(-1)"}, {space.n, "step(" + std::to_string(space.n) + ")"}};
+  } else {
+    bad = {{std::span<const float>(nan), "a NaN action"},
+           {std::span<const float>(too_many),
+            "an action of " + std::to_string(too_many.size()) + " floats"},
+           {0, "an index action"}};
+  }
+  for (const auto& [action, name] : bad) {
     try {
-      env.step(a, obs);
-      res.detail = "step(" + std::to_string(a) + ") was accepted";
+      env.step(action, obs);
+      res.detail = name + " was accepted";
       return res;
     } catch (const std::invalid_argument&) {
     }
   }
   res.ok = true;
-  res.detail = "step(-1) and step(" + std::to_string(action_count(env)) + ") throw";
+  for (size_t i = 0; i < bad.size(); ++i)
+    res.detail += (i == 0 ? "" : i + 1 < bad.size() ? ", " : " and ") + bad[i].second;
+  res.detail += " throw";
   return res;
 }
 
 Outcome check_step_after_end(Env& env, const CheckOptions& opt) {
   Outcome res;
   std::vector<float> obs(env.observation_space().numel());
-  Rng actions(opt.seed + 3, Rng::kStreamAgent);
+  Actions actions(env, Rng(opt.seed + 3, Rng::kStreamAgent));
   env.reset(opt.seed + 3, obs);
   int t = 0;
   StepResult r;
   while (!r.done() && t < opt.max_steps_to_end) {
-    r = env.step(int(actions.integer(action_count(env))), obs);
+    r = env.step(actions.random(), obs);
     ++t;
   }
   if (!r.done()) {
@@ -203,7 +251,7 @@ Outcome check_step_after_end(Env& env, const CheckOptions& opt) {
     return res;
   }
   try {
-    env.step(0, obs);
+    env.step(actions.fixed(), obs);
     res.detail = "step() after the end at step " + std::to_string(t) + " was accepted";
     return res;
   } catch (const std::logic_error& e) {
@@ -213,7 +261,7 @@ Outcome check_step_after_end(Env& env, const CheckOptions& opt) {
     }
   }
   env.reset(std::nullopt, obs);
-  env.step(0, obs);
+  env.step(actions.fixed(), obs);
   res.ok = true;
   res.detail = "episode ended at step " + std::to_string(t) + "; the next step threw";
   return res;
@@ -232,15 +280,16 @@ Outcome check_state_round_trip(Env& env, const CheckOptions& opt) {
     return res;
   }
   // Record a stretch of steps from a saved state.
-  Rng actions(opt.seed + 4, Rng::kStreamAgent);
+  Actions actions(env, Rng(opt.seed + 4, Rng::kStreamAgent));
   for (int t = 0; t < kRoundTripWarmup; ++t)
-    if (env.step(int(actions.integer(action_count(env))), obs).done()) env.reset(std::nullopt, obs);
+    if (env.step(actions.random(), obs).done()) env.reset(std::nullopt, obs);
   saved = env.state();
-  std::vector<int> acts;
+  Actions replay = actions;  // the same draws again for the replay
+  int steps = 0;
   Trajectory first, second;
   for (int t = 0; t < kRoundTripSteps; ++t) {
-    acts.push_back(int(actions.integer(action_count(env))));
-    const StepResult r = env.step(acts.back(), obs);
+    const StepResult r = env.step(actions.random(), obs);
+    ++steps;
     first.obs.insert(first.obs.end(), obs.begin(), obs.end());
     first.reward.push_back(r.reward);
     first.terminated.push_back(r.terminated);
@@ -249,14 +298,14 @@ Outcome check_state_round_trip(Env& env, const CheckOptions& opt) {
   // Replay it from another episode with the saved state set.
   env.reset(opt.seed + 1, obs);
   env.set_state(saved);
-  for (int a : acts) {
-    const StepResult r = env.step(a, obs);
+  for (int t = 0; t < steps; ++t) {
+    const StepResult r = env.step(replay.random(), obs);
     second.obs.insert(second.obs.end(), obs.begin(), obs.end());
     second.reward.push_back(r.reward);
     second.terminated.push_back(r.terminated);
   }
   if (!(first == second) || env.state().size() != saved.size()) {
-    res.detail = "replaying " + std::to_string(acts.size()) + " steps from a set state differs";
+    res.detail = "replaying " + std::to_string(steps) + " steps from a set state differs";
     return res;
   }
   // A wrong length and a NaN are refused, leaving the state as it was.
@@ -278,7 +327,7 @@ Outcome check_state_round_trip(Env& env, const CheckOptions& opt) {
     return res;
   }
   res.ok = true;
-  res.detail = std::to_string(acts.size()) +
+  res.detail = std::to_string(steps) +
                " steps replayed identically; wrong length and NaN "
                "refused";
   return res;
@@ -287,9 +336,10 @@ Outcome check_state_round_trip(Env& env, const CheckOptions& opt) {
 Outcome check_render(Env& env, const CheckOptions& opt) {
   Outcome res;
   std::vector<float> obs(env.observation_space().numel());
+  Actions fixed(env, Rng(0));
   env.reset(opt.seed, obs);
   const std::string first = env.render();
-  env.step(0, obs);
+  env.step(fixed.fixed(), obs);
   const std::string second = env.render();
   res.ok = !first.empty() && !second.empty();
   res.detail =

@@ -29,8 +29,8 @@ EpisodeStats random_policy_stats(Env& env, int episodes, uint64_t seed) {
                                 std::to_string(episodes));
   // Play the episodes, each to its end.
   Rng actions(seed, Rng::kStreamAgent);
-  const int n_actions = env.action_space().n;
-  std::vector<float> obs(env.observation_space().numel());
+  const Space& space = env.action_space();
+  std::vector<float> obs(env.observation_space().numel()), box(size_t(space.numel()));
   std::vector<double> returns, lengths;
   EpisodeStats s;
   for (int e = 0; e < episodes; ++e) {
@@ -43,7 +43,7 @@ EpisodeStats random_policy_stats(Env& env, int episodes, uint64_t seed) {
     int len = 0;
     StepResult r;
     while (!r.done()) {
-      r = env.step(int(actions.integer(n_actions)), obs);
+      r = env.step(space.sample(actions, box), obs);
       ret += r.reward;
       ++len;
     }

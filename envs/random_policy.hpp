@@ -2,8 +2,9 @@
 // that compare an env with its reference implementation's random-policy figures.
 //
 // Seeding: the env is reset with `seed` for the first episode and without a seed afterwards
-// (continuing its stream); actions are drawn uniformly from Rng(seed, Rng::kStreamAgent),
-// independently of the state.
+// (continuing its stream); actions are drawn uniformly (Space::sample: an index in [0, n), or
+// each element of a Box within its bounds) from Rng(seed, Rng::kStreamAgent), independently of
+// the state.
 #pragma once
 
 #include <cstdint>

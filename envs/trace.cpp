@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "tensor/error.hpp"
+
 namespace orthorl::envs {
 
 namespace {
@@ -30,16 +32,11 @@ void append_array(std::string& out, const std::vector<T>& xs) {
   }
   out += ']';
 }
-}  // namespace
 
-std::vector<TraceStep> trace(Env& env, std::span<const double> state, std::span<const int> actions,
-                             uint64_t seed) {
-  // Refuse bad actions before anything runs.
-  for (size_t t = 0; t < actions.size(); ++t)
-    if (!env.action_space().contains(actions[t]))
-      throw std::invalid_argument(env.id() + ": action " + std::to_string(actions[t]) +
-                                  " (number " + std::to_string(t) + " in the list) is outside " +
-                                  env.action_space().str());
+// The steps of a trace whose actions are checked: action_of(t) for t in [0, count).
+template <typename ActionOf>
+std::vector<TraceStep> run(Env& env, std::span<const double> state, size_t count,
+                           const ActionOf& action_of, uint64_t seed) {
   std::vector<float> obs(env.observation_space().numel());
   env.reset(seed, obs);
   if (!state.empty()) env.set_state(state);
@@ -52,16 +49,45 @@ std::vector<TraceStep> trace(Env& env, std::span<const double> state, std::span<
   }
   // Step until the actions run out or the episode ends.
   std::vector<TraceStep> steps;
-  for (size_t t = 0; t < actions.size(); ++t) {
+  for (size_t t = 0; t < count; ++t) {
     TraceStep s;
     s.t = int(t);
-    s.result = env.step(actions[t], obs);
+    s.result = env.step(action_of(t), obs);
     if (exposes_state) s.state = env.state();
     s.obs = obs;
     steps.push_back(std::move(s));
     if (steps.back().result.done()) break;
   }
   return steps;
+}
+}  // namespace
+
+std::vector<TraceStep> trace(Env& env, std::span<const double> state, std::span<const int> actions,
+                             uint64_t seed) {
+  // Refuse bad actions before anything runs.
+  const Space& space = env.action_space();
+  for (size_t t = 0; t < actions.size(); ++t)
+    if (const std::string why = space.refusal(actions[t]); !why.empty())
+      throw InputError(env.id() + ": action number " + std::to_string(t) + " in the list: " + why);
+  return run(
+      env, state, actions.size(), [actions](size_t t) { return ActionView(actions[t]); }, seed);
+}
+
+std::vector<TraceStep> trace(Env& env, std::span<const double> state,
+                             std::span<const float> actions, uint64_t seed) {
+  // Whole actions of finite floats, before anything runs.
+  const Space& space = env.action_space();
+  const size_t a = size_t(space.numel());
+  if (space.kind != Space::Kind::kBox || actions.size() % a != 0)
+    throw InputError(env.id() + ": " + std::to_string(actions.size()) + " floats are not whole " +
+                     "actions of " + space.str());
+  for (size_t t = 0; t < actions.size() / a; ++t)
+    if (const std::string why = space.refusal(actions.subspan(t * a, a), /*check_bounds=*/false);
+        !why.empty())
+      throw InputError(env.id() + ": action number " + std::to_string(t) + " in the list: " + why);
+  return run(
+      env, state, actions.size() / a,
+      [actions, a](size_t t) { return ActionView(actions.subspan(t * a, a)); }, seed);
 }
 
 std::string to_json(const TraceStep& step) {

@@ -24,9 +24,15 @@ struct TraceStep {
 };
 
 // reset(seed); set_state(state) unless state is empty; then step through actions, stopping at
-// the end of the episode. Every action is checked against the action space before any step.
+// the end of the episode. Every action is checked against the action space before any step; one
+// it refuses throws InputError (the actions are the user's).
 std::vector<TraceStep> trace(Env& env, std::span<const double> state, std::span<const int> actions,
                              uint64_t seed = 0);
+// The same for a Box action space: one action of action_space().numel() floats after another.
+// Their count and finiteness are checked before any step, their bounds by the env (Pendulum
+// clips).
+std::vector<TraceStep> trace(Env& env, std::span<const double> state,
+                             std::span<const float> actions, uint64_t seed = 0);
 
 // One step as a single-line JSON object (no trailing newline).
 std::string to_json(const TraceStep& step);

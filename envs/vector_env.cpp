@@ -3,10 +3,11 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cstring>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "tensor/archive.hpp"
 #include "tensor/rng.hpp"
 
 namespace orthorl::envs {
@@ -45,12 +46,13 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   // Check that the copies agree on their spaces.
   for (int i = 0; i < n; ++i) {
     if (!envs_[i]) throw std::invalid_argument("VectorEnv: the factory returned no env");
-    if (envs_[i]->observation_space().str() != envs_[0]->observation_space().str() ||
-        envs_[i]->action_space().str() != envs_[0]->action_space().str())
+    if (envs_[i]->observation_space() != envs_[0]->observation_space() ||
+        envs_[i]->action_space() != envs_[0]->action_space())
       throw std::invalid_argument("VectorEnv: copy " + std::to_string(i) + " (" + envs_[i]->id() +
                                   ") has other spaces than copy 0 (" + envs_[0]->id() + ")");
   }
   obs_size_ = envs_[0]->observation_space().numel();
+  action_size_ = envs_[0]->action_space().numel();
   obs_.assign(size_t(n) * obs_size_, 0.0f);
   final_obs_.assign(size_t(n) * obs_size_, 0.0f);
   rewards_.assign(n, 0.0);
@@ -82,24 +84,52 @@ void VectorEnv::step(std::span<const int> actions) {
   // Bad input is refused before any copy moves.
   const int n = num_envs();
   if (!started_) throw std::logic_error("VectorEnv: step() before reset()");
+  const Space& space = action_space();  // one virtual call, not one per copy
+  if (space.kind != Space::Kind::kDiscrete)
+    throw std::invalid_argument("VectorEnv: index actions for " + space.str() + "; step with " +
+                                std::to_string(action_size_) + " floats per copy");
   if (int(actions.size()) != n)
     throw std::invalid_argument("VectorEnv: got " + std::to_string(actions.size()) +
                                 " actions, expected one per copy (" + std::to_string(n) + ")");
-  const Space& space = action_space();  // one virtual call, not one per copy
   for (int i = 0; i < n; ++i)
     if (!space.contains(actions[i]))
       throw std::invalid_argument("VectorEnv: action " + std::to_string(actions[i]) + " for copy " +
                                   std::to_string(i) + " is outside " + space.str());
+  step_all([actions](int i) { return ActionView(actions[i]); });
+}
 
+void VectorEnv::step(std::span<const float> actions) {
+  // Bad input is refused before any copy moves; the bounds are each copy's to check or clip.
+  const int n = num_envs();
+  const size_t a = size_t(action_size_);
+  if (!started_) throw std::logic_error("VectorEnv: step() before reset()");
+  const Space& space = action_space();
+  if (space.kind != Space::Kind::kBox)
+    throw std::invalid_argument("VectorEnv: float actions for " + space.str() +
+                                "; step with one index per copy");
+  if (actions.size() != size_t(n) * a)
+    throw std::invalid_argument("VectorEnv: got " + std::to_string(actions.size()) +
+                                " floats, expected " + std::to_string(n) + " copies x " +
+                                std::to_string(a) + " for " + space.str());
+  for (int i = 0; i < n; ++i)
+    if (const std::string why = space.refusal(actions.subspan(i * a, a), /*check_bounds=*/false);
+        !why.empty())
+      throw std::invalid_argument("VectorEnv: copy " + std::to_string(i) + ": " + why);
+  step_all([actions, a](int i) { return ActionView(actions.subspan(i * a, a)); });
+}
+
+template <typename ActionOf>
+void VectorEnv::step_all(ActionOf action_of) {
   // Each block of copies steps into its slots, then publishes them. Block 0 steps its copies
   // from the top down, the others bottom up, so that two threads' hardware prefetchers, running
   // ahead of their streams, never run into the other block's rows and copies across the
   // boundary they share and pull away lines that the other thread is writing.
-  team_->run_ranges(n, [this, actions](int begin, int end) {
+  const int n = num_envs();
+  team_->run_ranges(n, [this, action_of](int begin, int end) {
     if (begin == 0) {
-      for (int i = end - 1; i >= begin; --i) step_copy(i, actions[i]);
+      for (int i = end - 1; i >= begin; --i) step_copy(i, action_of(i));
     } else {
-      for (int i = begin; i < end; ++i) step_copy(i, actions[i]);
+      for (int i = begin; i < end; ++i) step_copy(i, action_of(i));
     }
     publish(begin, end);
   });
@@ -113,7 +143,7 @@ void VectorEnv::step(std::span<const int> actions) {
     }
 }
 
-void VectorEnv::step_copy(int i, int action) {
+void VectorEnv::step_copy(int i, ActionView action) {
   // Copy i steps into its final_obs row, then resets into or copies to its obs row.
   const size_t o = size_t(obs_size_);
   const std::span<float> fin(final_obs_.data() + i * o, o), next(obs_.data() + i * o, o);
@@ -150,100 +180,95 @@ void VectorEnv::publish(int begin, int end) {
   }
 }
 
-namespace {
-
-// Length-prefixed byte records, for the snapshot.
-template <typename U>
-void put_vec(std::string& out, const std::vector<U>& v) {
-  const uint64_t n = v.size() * sizeof(U);
-  out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  out.append(reinterpret_cast<const char*>(v.data()), n);
+void VectorEnv::archive(Archive& ar) {
+  if (!ar.reading()) return archive_fields(ar);
+  all_or_nothing([&] { archive_fields(ar); });
 }
-
-std::string_view take_record(std::string_view& in) {
-  uint64_t n;
-  if (in.size() < sizeof n) throw std::invalid_argument("VectorEnv snapshot is truncated");
-  std::memcpy(&n, in.data(), sizeof n);
-  in.remove_prefix(sizeof n);
-  if (in.size() < n) throw std::invalid_argument("VectorEnv snapshot is truncated");
-  const std::string_view rec = in.substr(0, n);
-  in.remove_prefix(n);
-  return rec;
-}
-
-template <typename U>
-void take_vec(std::string_view& in, std::vector<U>& v) {
-  const std::string_view rec = take_record(in);
-  if (rec.size() != v.size() * sizeof(U))
-    throw std::invalid_argument("VectorEnv snapshot does not match this vector env's size");
-  std::memcpy(v.data(), rec.data(), rec.size());
-}
-
-}  // namespace
 
 std::string VectorEnv::snapshot() const {
-  if (!started_) throw std::logic_error("VectorEnv: snapshot() before reset()");
-  std::string out;
-  const std::vector<int32_t> header = {num_envs(), obs_size_};
-  put_vec(out, header);
-  for (const auto& e : envs_) {
-    const std::string s = e->snapshot();
-    put_vec(out, std::vector<char>(s.begin(), s.end()));
-  }
-  put_vec(out, obs_);
-  put_vec(out, final_obs_);
-  put_vec(out, rewards_);
-  put_vec(out, terminated_);
-  put_vec(out, truncated_);
-  std::vector<double> running_return(slots_.size());
-  std::vector<int> running_length(slots_.size());
-  for (size_t i = 0; i < slots_.size(); ++i) {
-    running_return[i] = slots_[i].running_return;
-    running_length[i] = slots_[i].running_length;
-  }
-  put_vec(out, running_return);
-  put_vec(out, episode_return_);
-  put_vec(out, running_length);
-  put_vec(out, episode_length_);
-  return out;
+  Archive ar = Archive::writer();
+  const_cast<VectorEnv*>(this)->archive_fields(ar);  // writing leaves the vector env unchanged
+  return ar.bytes();
 }
 
-void VectorEnv::restore(std::string_view in) {
-  // All or nothing: when a copy refuses its part, every copy goes back to where it was.
-  const std::string before = started_ ? snapshot() : std::string();
+void VectorEnv::restore(std::string_view bytes) {
+  Archive ar = Archive::reader(std::string(bytes), "VectorEnv snapshot");
+  all_or_nothing([&] {
+    archive_fields(ar);
+    ar.expect_end();
+  });
+}
+
+template <typename Read>
+void VectorEnv::all_or_nothing(const Read& read) {
+  // A snapshot first, read back if anything after it throws.
+  const std::string before = snapshot();
   try {
-    restore_from(in);
+    read();
   } catch (...) {
-    if (!before.empty()) restore_from(before);
+    Archive back = Archive::reader(before, "VectorEnv roll-back");
+    archive_fields(back);
     throw;
   }
 }
 
-void VectorEnv::restore_from(std::string_view in) {
-  std::vector<int32_t> header(2);
-  take_vec(in, header);
-  if (header[0] != num_envs() || header[1] != obs_size_)
-    throw std::invalid_argument("VectorEnv snapshot of " + std::to_string(header[0]) +
-                                " copies with observations of " + std::to_string(header[1]) +
-                                ", this one has " + std::to_string(num_envs()) + " and " +
-                                std::to_string(obs_size_));
-  for (auto& e : envs_) e->restore(take_record(in));
-  take_vec(in, obs_);
-  take_vec(in, final_obs_);
-  take_vec(in, rewards_);
-  take_vec(in, terminated_);
-  take_vec(in, truncated_);
-  std::vector<double> running_return(slots_.size());
-  std::vector<int> running_length(slots_.size());
-  take_vec(in, running_return);
-  take_vec(in, episode_return_);
-  take_vec(in, running_length);
-  take_vec(in, episode_length_);
-  if (!in.empty()) throw std::invalid_argument("VectorEnv snapshot has trailing bytes");
-  for (size_t i = 0; i < slots_.size(); ++i)
+void VectorEnv::archive_fields(Archive& ar) {
+  // The sizes must be this vector env's; then every copy, each checked by its own archive().
+  const int n = num_envs();
+  archive_constant(ar, "num_envs", n);
+  archive_constant(ar, "obs_size", obs_size_);
+  for (int i = 0; i < n; ++i) ar("envs/" + std::to_string(i), *envs_[size_t(i)]);
+
+  // The buffers the last step wrote and each copy's running episode (copies, assigned after the
+  // checks).
+  bool started = started_;
+  std::vector<float> obs = obs_, final_obs = final_obs_;
+  std::vector<double> rewards = rewards_, episode_return = episode_return_, running_return(n);
+  std::vector<uint8_t> terminated = terminated_, truncated = truncated_;
+  std::vector<int> episode_length = episode_length_, running_length(n);
+  for (int i = 0; i < n; ++i) {
+    running_return[i] = slots_[i].running_return;
+    running_length[i] = slots_[i].running_length;
+  }
+  ar("started", started)("obs", obs)("final_obs", final_obs)("rewards", rewards);
+  ar("terminated", terminated)("truncated", truncated);
+  ar("running_return", running_return)("episode_return", episode_return);
+  ar("running_length", running_length)("episode_length", episode_length);
+  if (!ar.reading()) return;
+
+  // Every buffer of this vector env's size, the flags 0 or 1.
+  const auto check_size = [&ar](std::string_view name, size_t stored, size_t expected) {
+    if (stored != expected)
+      ar.fail(name,
+              std::to_string(stored) + " elements stored; expected " + std::to_string(expected));
+  };
+  const size_t rows = size_t(n) * size_t(obs_size_);
+  check_size("obs", obs.size(), rows);
+  check_size("final_obs", final_obs.size(), rows);
+  check_size("rewards", rewards.size(), n);
+  check_size("terminated", terminated.size(), n);
+  check_size("truncated", truncated.size(), n);
+  check_size("running_return", running_return.size(), n);
+  check_size("episode_return", episode_return.size(), n);
+  check_size("running_length", running_length.size(), n);
+  check_size("episode_length", episode_length.size(), n);
+  for (int i = 0; i < n; ++i)
+    if (terminated[i] > 1 || truncated[i] > 1)
+      ar.fail(terminated[i] > 1 ? "terminated" : "truncated",
+              "copy " + std::to_string(i) + " has a flag other than 0 or 1");
+
+  // Into the buffers' own storage, so that views of obs() and the others stay valid.
+  started_ = started;
+  std::copy(obs.begin(), obs.end(), obs_.begin());
+  std::copy(final_obs.begin(), final_obs.end(), final_obs_.begin());
+  std::copy(rewards.begin(), rewards.end(), rewards_.begin());
+  std::copy(terminated.begin(), terminated.end(), terminated_.begin());
+  std::copy(truncated.begin(), truncated.end(), truncated_.begin());
+  std::copy(episode_return.begin(), episode_return.end(), episode_return_.begin());
+  std::copy(episode_length.begin(), episode_length.end(), episode_length_.begin());
+  for (int i = 0; i < n; ++i)
     slots_[i] = Slot{rewards_[i],        running_return[i], episode_return_[i], running_length[i],
                      episode_length_[i], terminated_[i],    truncated_[i]};
-  started_ = true;
 }
 
 }  // namespace orthorl::envs

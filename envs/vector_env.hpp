@@ -1,6 +1,6 @@
 // VectorEnv: N copies of one env, stepped in parallel on a ThreadTeam.
 //
-// N = number of copies, O = observation_space().numel() of one copy.
+// N = number of copies, O = observation_space().numel() of one copy, A = action_space().numel().
 //
 // Seeding: reset(s) resets copy i with the seed Rng(s, Rng::kStreamEnv + i).next(), so every
 // copy owns its random stream; later resets of a copy continue its stream (reset without a seed).
@@ -20,6 +20,11 @@
 //                transition just taken;
 //   episode_return() / episode_length() row i hold the just-finished episode's undiscounted
 //                return and step count (valid where done(i)).
+// Actions: step(ints) for a Discrete action space, one index per copy; step(floats) for a Box,
+// A floats per copy. Bad input is refused before any copy moves: the count, an index outside
+// Discrete(n), a float that is not finite. A Box action's bounds are each env's to refuse or to
+// clip (Pendulum clips, as Gymnasium does); a copy that throws inside the step has its error
+// rethrown after every copy has stepped.
 // A step allocates nothing on the heap (the copies' own step() and reset() aside).
 #pragma once
 
@@ -45,15 +50,18 @@ class VectorEnv {
   VectorEnv(int n, const Factory& make_env, int num_threads = 0);
 
   int num_envs() const { return int(envs_.size()); }
-  int obs_size() const { return obs_size_; }  // O
+  int obs_size() const { return obs_size_; }        // O
+  int action_size() const { return action_size_; }  // A: 1 for Discrete
   const Space& observation_space() const { return envs_[0]->observation_space(); }
   const Space& action_space() const { return envs_[0]->action_space(); }
   Env& env(int i) { return *envs_.at(i); }
 
   // Reset every copy (seed rule above) and write obs().
   void reset(uint64_t seed);
-  // Step copy i with actions[i] (N actions, each inside the action space), autoresetting.
+  // Step copy i with actions[i] (N indices of a Discrete action space), autoresetting.
   void step(std::span<const int> actions);
+  // Step copy i with actions[i A, (i + 1) A) (N x A floats of a Box action space, row-major).
+  void step(std::span<const float> actions);
 
   std::span<const float> obs() const { return obs_; }                  // (N, O)
   std::span<const float> final_obs() const { return final_obs_; }      // (N, O)
@@ -64,15 +72,23 @@ class VectorEnv {
   std::span<const double> episode_return() const { return episode_return_; }  // (N)
   std::span<const int> episode_length() const { return episode_length_; }     // (N)
 
-  // Every copy's snapshot (Env::snapshot) and the buffers above, for checkpoints:
-  // restore(snapshot()) continues with the same bytes as if nothing happened.
+  // Checkpoints (tensor/archive.hpp): the sizes, every copy (Env::archive) and the buffers
+  // above. The same function writes and reads; a read that fails part-way (a copy refuses its
+  // part) puts every copy and buffer back as it was before throwing.
+  void archive(Archive& ar);
+  // archive() as the bytes of an archive of its own, and back: restore(snapshot()) continues
+  // with the same bytes as if nothing happened.
   std::string snapshot() const;
   void restore(std::string_view bytes);
 
  private:
-  void restore_from(std::string_view bytes);  // restore() without the roll-back
+  template <typename ActionOf>
+  void step_all(ActionOf action_of);  // step() after its checks: copy i with action_of(i)
+  void archive_fields(Archive& ar);   // archive() without the roll-back
+  template <typename Read>
+  void all_or_nothing(const Read& read);  // read(); on a throw, roll back and rethrow
   std::vector<EnvPtr> envs_;
-  int obs_size_;
+  int obs_size_, action_size_;
   std::unique_ptr<ThreadTeam> team_;
   bool started_ = false;
   std::vector<float> obs_, final_obs_;
@@ -91,7 +107,7 @@ class VectorEnv {
     uint8_t terminated = 0, truncated = 0;
   };
   std::vector<Slot> slots_;
-  void step_copy(int i, int action);        // copy i into its slot and observation rows
+  void step_copy(int i, ActionView action);  // copy i into its slot and observation rows
   void publish(int begin, int end);         // slots_[begin, end) into the public arrays
   std::vector<std::exception_ptr> errors_;  // a copy's exception, rethrown after the loop
 };

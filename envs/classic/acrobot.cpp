@@ -2,12 +2,12 @@
 // Compiled with -ffp-contract=off: every expression below keeps Gymnasium's operation order.
 #include "envs/classic/acrobot.hpp"
 
-#include "envs/classic/classic_snapshot.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+
+#include "envs/classic/classic_checkpoint.hpp"
 
 namespace orthorl::envs {
 
@@ -91,14 +91,16 @@ void Acrobot::reset(std::optional<uint64_t> seed, std::span<float> obs) {
   observe(obs);
 }
 
-StepResult Acrobot::step(int action, std::span<float> obs) {
+StepResult Acrobot::step(ActionView action, std::span<float> obs) {
   if (!started_) throw std::logic_error("Acrobot-v1: step() before reset()");
   if (ended_) throw std::logic_error("Acrobot-v1: step() after the episode ended; call reset()");
   check_obs_size(obs);
-  if (!action_space_.contains(action))
-    throw std::invalid_argument("Acrobot-v1: action " + std::to_string(action) +
+  if (!action.is_discrete())
+    throw std::invalid_argument("Acrobot-v1: " + action_space_.refusal(action));
+  if (!action_space_.contains(action.index()))
+    throw std::invalid_argument("Acrobot-v1: action " + std::to_string(action.index()) +
                                 " is outside Discrete(3); accepted: 0 (torque -1), 1 (0), 2 (+1)");
-  const double torque = kAvailTorque[action];
+  const double torque = kAvailTorque[action.index()];
 
   // One RK4 step over [0, dt]: y' = y + dt/6 (k1 + 2 k2 + 2 k3 + k4).
   constexpr double dt = kDt - 0;
@@ -172,17 +174,8 @@ std::string Acrobot::render() const {
   return buf;
 }
 
-std::string Acrobot::snapshot() const {
-  return ClassicSnapshot{rng_.state(), s_, t_, started_, ended_}.pack();
-}
-
-void Acrobot::restore(std::string_view bytes) {
-  const ClassicSnapshot c = ClassicSnapshot::unpack(bytes, id());
-  rng_.set_state(c.rng);
-  s_ = c.s;
-  t_ = c.t;
-  started_ = c.started;
-  ended_ = c.ended;
+void Acrobot::archive(Archive& ar) {
+  archive_classic(ar, {id(), kMaxEpisodeSteps, kStateNames, rng_, s_, t_, started_, ended_});
 }
 
 }  // namespace orthorl::envs

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "envs/classic/classic_snapshot.hpp"
+#include "envs/classic/classic_checkpoint.hpp"
 
 namespace orthorl::envs {
 
@@ -34,6 +34,13 @@ constexpr const char* kStateNames[4] = {"x", "x_dot", "theta", "theta_dot"};
 void check_obs_size(std::span<float> obs) {
   if (obs.size() != 4) [[unlikely]]
     throw_obs_size(obs.size());
+}
+
+// An action that is not 0 or 1 is refused; the throw stays off the hot path.
+[[noreturn, gnu::cold]] void throw_bad_action(const Space& space, ActionView action) {
+  if (!action.is_discrete()) throw std::invalid_argument("CartPole-v1: " + space.refusal(action));
+  throw std::invalid_argument("CartPole-v1: action " + std::to_string(action.index()) +
+                              " is outside Discrete(2); accepted: 0 (left), 1 (right)");
 }
 
 // A state that overflowed is refused, naming the first non-finite variable.
@@ -64,17 +71,16 @@ void CartPole::reset(std::optional<uint64_t> seed, std::span<float> obs) {
   observe(obs);
 }
 
-StepResult CartPole::step(int action, std::span<float> obs) {
+StepResult CartPole::step(ActionView action, std::span<float> obs) {
   if (!started_) throw std::logic_error("CartPole-v1: step() before reset()");
   if (ended_) throw std::logic_error("CartPole-v1: step() after the episode ended; call reset()");
   check_obs_size(obs);
-  if (!action_space_.contains(action))
-    throw std::invalid_argument("CartPole-v1: action " + std::to_string(action) +
-                                " is outside Discrete(2); accepted: 0 (left), 1 (right)");
+  if (!action.is_discrete() || !action_space_.contains(action.index())) [[unlikely]]
+    throw_bad_action(action_space_, action);
   auto [x, x_dot, theta, theta_dot] = s_;
 
   // Accelerations, in Gymnasium's order of operations.
-  const double force = action == 1 ? kForceMag : -kForceMag;
+  const double force = action.index() == 1 ? kForceMag : -kForceMag;
   const double costheta = std::cos(theta);
   const double sintheta = std::sin(theta);
   const double temp = (force + kPoleMassLength * (theta_dot * theta_dot) * sintheta) / kTotalMass;
@@ -144,17 +150,8 @@ std::string CartPole::render() const {
   return buf;
 }
 
-std::string CartPole::snapshot() const {
-  return ClassicSnapshot{rng_.state(), s_, t_, started_, ended_}.pack();
-}
-
-void CartPole::restore(std::string_view bytes) {
-  const ClassicSnapshot c = ClassicSnapshot::unpack(bytes, id());
-  rng_.set_state(c.rng);
-  s_ = c.s;
-  t_ = c.t;
-  started_ = c.started;
-  ended_ = c.ended;
+void CartPole::archive(Archive& ar) {
+  archive_classic(ar, {id(), kMaxEpisodeSteps, kStateNames, rng_, s_, t_, started_, ended_});
 }
 
 }  // namespace orthorl::envs

@@ -29,15 +29,14 @@ class CartPole : public Env {
   const Space& observation_space() const override { return obs_space_; }
   const Space& action_space() const override { return action_space_; }
   void reset(std::optional<uint64_t> seed, std::span<float> obs) override;
-  StepResult step(int action, std::span<float> obs) override;
+  StepResult step(ActionView action, std::span<float> obs) override;
   std::string render() const override;
 
   // The float64 state (x, x_dot, theta, theta_dot). set_state() needs a started episode, keeps
   // the step count (so truncation still comes on step 500) and does not revive an ended episode.
   std::vector<double> state() const override;
   void set_state(std::span<const double> s) override;
-  std::string snapshot() const override;
-  void restore(std::string_view bytes) override;
+  void archive(Archive& ar) override;  // classic_checkpoint.hpp
 
  private:
   void observe(std::span<float> obs) const;

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
-#include "envs/minatar/minatar_snapshot.hpp"
+#include "tensor/archive.hpp"
 
 namespace orthorl::envs {
 
@@ -153,9 +153,8 @@ void Asterix::game_observe(std::span<float> obs) const {
   }
 }
 
-// The state with its visitor; a restored one goes through set_game_state's checks.
-void Asterix::game_snapshot(std::string& out) const { write_state(out, s_); }
-void Asterix::game_restore(SnapshotReader& in) { set_game_state(read_state<AsterixState>(in)); }
+// The state by name; a state read back goes through set_game_state's checks.
+void Asterix::archive_game(Archive& ar) { archive_game_state(ar, *this, s_); }
 
 EnvPtr make_asterix(const MinAtarOptions& opt) { return std::make_unique<Asterix>(opt); }
 

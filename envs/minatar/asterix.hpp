@@ -6,6 +6,7 @@
 
 #include <array>
 
+#include "envs/minatar/minatar_archive.hpp"
 #include "envs/minatar/minatar_env.hpp"
 
 namespace orthorl::envs {
@@ -17,13 +18,10 @@ struct AsterixEntity {
   bool lr = false;     // true: moves right (spawned at x = 0); false: moves left (x = 9)
   bool gold = false;   // true: gold, false: an enemy
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& e, F&& f) {
-    f(e.alive);
-    f(e.x);
-    f(e.lr);
-    f(e.gold);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("alive", alive)("x", x)("lr", lr)("gold", gold);
   }
 };
 
@@ -37,18 +35,14 @@ struct AsterixState {
   int ramp_timer = 100;                    // steps until the next difficulty ramp
   int ramp_index = 0;                      // ramps so far
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& s, F&& f) {
-    f(s.player_x);
-    f(s.player_y);
-    for (auto& e : s.entities) AsterixEntity::visit(e, f);
-    f(s.spawn_speed);
-    f(s.spawn_timer);
-    f(s.move_speed);
-    f(s.move_timer);
-    f(s.ramp_timer);
-    f(s.ramp_index);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("player_x", player_x)("player_y", player_y);
+    archive_array(ar, "entities", entities);
+    ar("spawn_speed", spawn_speed)("spawn_timer", spawn_timer);
+    ar("move_speed", move_speed)("move_timer", move_timer);
+    ar("ramp_timer", ramp_timer)("ramp_index", ramp_index);
   }
 };
 
@@ -64,8 +58,7 @@ class Asterix : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
-  void game_snapshot(std::string& out) const override;
-  void game_restore(SnapshotReader& in) override;
+  void archive_game(Archive& ar) override;
 
  private:
   void spawn_entity();

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
-#include "envs/minatar/minatar_snapshot.hpp"
+#include "tensor/archive.hpp"
 
 namespace orthorl::envs {
 
@@ -146,9 +146,8 @@ void Breakout::game_observe(std::span<float> obs) const {
       if (s_.bricks[y][x]) obs[cell(y, x, kChannelBrick)] = 1;
 }
 
-// The state with its visitor; a restored one goes through set_game_state's checks.
-void Breakout::game_snapshot(std::string& out) const { write_state(out, s_); }
-void Breakout::game_restore(SnapshotReader& in) { set_game_state(read_state<BreakoutState>(in)); }
+// The state by name; a state read back goes through set_game_state's checks.
+void Breakout::archive_game(Archive& ar) { archive_game_state(ar, *this, s_); }
 
 EnvPtr make_breakout(const MinAtarOptions& opt) { return std::make_unique<Breakout>(opt); }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 
+#include "envs/minatar/minatar_archive.hpp"
 #include "envs/minatar/minatar_env.hpp"
 
 namespace orthorl::envs {
@@ -20,18 +21,12 @@ struct BreakoutState {
   bool strike = false;         // the ball touched a brick on the previous step
   std::array<std::array<bool, MinAtarEnv::kGrid>, MinAtarEnv::kGrid> bricks{};  // [y][x]
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& s, F&& f) {
-    f(s.paddle);
-    f(s.ball_x);
-    f(s.ball_y);
-    f(s.ball_dir);
-    f(s.last_x);
-    f(s.last_y);
-    f(s.strike);
-    for (auto& row : s.bricks)
-      for (auto& b : row) f(b);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("paddle", paddle)("ball_x", ball_x)("ball_y", ball_y)("ball_dir", ball_dir);
+    ar("last_x", last_x)("last_y", last_y)("strike", strike);
+    archive_grid(ar, "bricks", bricks);
   }
 };
 
@@ -47,8 +42,7 @@ class Breakout : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
-  void game_snapshot(std::string& out) const override;
-  void game_restore(SnapshotReader& in) override;
+  void archive_game(Archive& ar) override;
 
  private:
   BreakoutState s_;

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
-#include "envs/minatar/minatar_snapshot.hpp"
+#include "tensor/archive.hpp"
 
 namespace orthorl::envs {
 
@@ -136,9 +136,8 @@ void Freeway::game_observe(std::span<float> obs) const {
   }
 }
 
-// The state with its visitor; a restored one goes through set_game_state's checks.
-void Freeway::game_snapshot(std::string& out) const { write_state(out, s_); }
-void Freeway::game_restore(SnapshotReader& in) { set_game_state(read_state<FreewayState>(in)); }
+// The state by name; a state read back goes through set_game_state's checks.
+void Freeway::archive_game(Archive& ar) { archive_game_state(ar, *this, s_); }
 
 EnvPtr make_freeway(const MinAtarOptions& opt) { return std::make_unique<Freeway>(opt); }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 
+#include "envs/minatar/minatar_archive.hpp"
 #include "envs/minatar/minatar_env.hpp"
 
 namespace orthorl::envs {
@@ -16,13 +17,10 @@ struct FreewayCar {
   int timer = 1;  // moves when 0, then restarts at |speed|: one move every |speed| + 1 steps
   int speed = 1;  // in {-5..-1, 1..5}
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& c, F&& f) {
-    f(c.x);
-    f(c.y);
-    f(c.timer);
-    f(c.speed);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("x", x)("y", y)("timer", timer)("speed", speed);
   }
 };
 
@@ -34,13 +32,11 @@ struct FreewayState {
   int terminate_timer = 2500;      // the episode ends when it drops below 0
   std::array<FreewayCar, kCars> cars{};
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& s, F&& f) {
-    f(s.pos);
-    f(s.move_timer);
-    f(s.terminate_timer);
-    for (auto& c : s.cars) FreewayCar::visit(c, f);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("pos", pos)("move_timer", move_timer)("terminate_timer", terminate_timer);
+    archive_array(ar, "cars", cars);
   }
 };
 
@@ -56,8 +52,7 @@ class Freeway : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
-  void game_snapshot(std::string& out) const override;
-  void game_restore(SnapshotReader& in) override;
+  void archive_game(Archive& ar) override;
 
  private:
   void randomize_cars(bool initialize);

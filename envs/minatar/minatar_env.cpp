@@ -1,20 +1,11 @@
 #include "envs/minatar/minatar_env.hpp"
 
 #include <algorithm>
-#include <cassert>
-#include <cstdint>
 #include <stdexcept>
-#include <string_view>
 
-#include "envs/minatar/minatar_snapshot.hpp"
+#include "tensor/archive.hpp"
 
 namespace orthorl::envs {
-
-namespace {
-
-constexpr std::string_view kSnapshotTag = "MINATAR1";  // the format, version 1
-
-}  // namespace
 
 MinAtarEnv::MinAtarEnv(std::string id, int channels, std::vector<int> minimal_actions,
                        const std::vector<std::string>& channel_names, const MinAtarOptions& opt)
@@ -51,15 +42,14 @@ void MinAtarEnv::reset(std::optional<uint64_t> seed, std::span<float> obs) {
   observe(obs);
 }
 
-StepResult MinAtarEnv::step(int action, std::span<float> obs) {
+StepResult MinAtarEnv::step(ActionView action, std::span<float> obs) {
   if (!started_) throw std::logic_error(id_ + ": step() before reset()");
   if (ended_) throw std::logic_error(id_ + ": step() after the episode ended; call reset()");
-  if (!action_space_.contains(action))
-    throw std::invalid_argument(id_ + ": action " + std::to_string(action) + " is outside " +
-                                action_space_.str());
+  if (!action.is_discrete() || !action_space_.contains(action.index()))
+    throw std::invalid_argument(id_ + ": " + action_space_.refusal(action));
   check_obs_buffer(obs);  // before anything moves
   // Sticky actions: one uniform per step, repeat the last executed action below the threshold.
-  int a = action_map_[action];
+  int a = action_map_[action.index()];
   if (rng_.uniform() < sticky_) a = last_action_;
   last_action_ = a;
 
@@ -110,103 +100,41 @@ std::string MinAtarEnv::render() const {
   return out;
 }
 
-std::string MinAtarEnv::snapshot() const {
-  if (!started_) throw std::logic_error(id_ + ": snapshot() before reset()");
-  return pack();
-}
+void MinAtarEnv::archive(Archive& ar) {
+  // The id and the options the trajectory depends on must be this env's.
+  archive_constant(ar, "id", id_);
+  archive_constant(ar, "sticky_action_prob", sticky_);
+  archive_constant(ar, "num_actions", int(action_map_.size()));
+  archive_constant(ar, "difficulty_ramping", ramping_);
+  archive_constant(ar, "max_episode_steps", max_steps_);
 
-std::string MinAtarEnv::pack() const {
-  // The header: format tag, env id, and the options the trajectory depends on.
-  std::string out(kSnapshotTag);
-  const SnapshotWriter w{out};
-  w(uint8_t(id_.size()));
-  out += id_;
-  w(sticky_);
-  w(int(action_map_.size()));
-  w(ramping_);
-  w(max_steps_);
+  // The base: random stream, last executed action, step count, episode flags (copies, assigned
+  // after every check).
+  Rng rng = rng_;
+  int last_action = last_action_, t = t_;
+  bool started = started_, ended = ended_;
+  ar("rng", rng)("last_action", last_action)("t", t)("started", started)("ended", ended);
+  if (ar.reading()) {
+    const Rng::State r = rng.state();
+    if (r.s[0] == 0 && r.s[1] == 0 && r.s[2] == 0 && r.s[3] == 0)
+      ar.fail("rng", "the stream state is all zero");
+    if (std::find(action_map_.begin(), action_map_.end(), last_action) == action_map_.end())
+      ar.fail("last_action",
+              "full action " + std::to_string(last_action) + " is not in this env's action set");
+    if (t < 0) ar.fail("t", "step count " + std::to_string(t) + " is negative");
+    if (max_steps_ > 0 && t > max_steps_)
+      ar.fail("t", "step count " + std::to_string(t) + " is past max_episode_steps " +
+                       std::to_string(max_steps_));
+    if (max_steps_ > 0 && t == max_steps_ && !ended)
+      ar.fail("ended", "step " + std::to_string(t) + " is the step cap: the episode has ended");
+    if (!started && (t != 0 || ended))
+      ar.fail("started", "an env never reset has taken no step and has not ended");
+  }
 
-  // The base: random stream, last executed action, step count, episode flags.
-  const Rng::State r = rng_.state();
-  for (uint64_t v : r.s) w(v);
-  w(r.spare);
-  w(r.has_spare);
-  w(last_action_);
-  w(t_);
-  w(started_);
-  w(ended_);
-
-  // The game's state.
-  game_snapshot(out);
-  return out;
-}
-
-void MinAtarEnv::restore(std::string_view bytes) {
-  const auto refuse = [this](const std::string& what) {
-    throw std::invalid_argument(id_ + ": cannot restore the snapshot: " + what);
-  };
-
-  // The header: a MinAtar snapshot of this game, of this game's size.
-  if (bytes.substr(0, kSnapshotTag.size()) != kSnapshotTag)
-    refuse("it is not a MinAtar snapshot (no \"" + std::string(kSnapshotTag) + "\" tag)");
-  SnapshotReader in(bytes, id_);
-  in.take(kSnapshotTag.size());
-  uint8_t id_size = 0;
-  in(id_size);
-  const std::string_view id = in.take(id_size);
-  if (id != id_) refuse("it is a snapshot of " + std::string(id));
-  const size_t expected = pack().size();
-  if (bytes.size() != expected)
-    refuse("it has " + std::to_string(bytes.size()) + " bytes, expected " +
-           std::to_string(expected));
-
-  // The options must be this env's, or the trajectory would not continue.
-  double sticky = 0;
-  int num_actions = 0, max_steps = 0;
-  bool ramping = false;
-  in(sticky);
-  in(num_actions);
-  in(ramping);
-  in(max_steps);
-  if (sticky != sticky_)
-    refuse("it was taken with sticky_action_prob " + std::to_string(sticky) + ", this env has " +
-           std::to_string(sticky_));
-  if (num_actions != int(action_map_.size()))
-    refuse("it was taken with " + std::to_string(num_actions) + " actions, this env has " +
-           std::to_string(action_map_.size()));
-  if (ramping != ramping_)
-    refuse("it was taken with difficulty_ramping " + std::string(ramping ? "on" : "off") +
-           ", this env has it " + (ramping_ ? "on" : "off"));
-  if (max_steps != max_steps_)
-    refuse("it was taken with max_episode_steps " + std::to_string(max_steps) + ", this env has " +
-           std::to_string(max_steps_));
-
-  // The base fields, each checked.
-  Rng::State r{};
-  for (uint64_t& v : r.s) in(v);
-  in(r.spare);
-  in(r.has_spare);
-  int last_action = 0, t = 0;
-  bool started = false, ended = false;
-  in(last_action);
-  in(t);
-  in(started);
-  in(ended);
-  if (r.s[0] == 0 && r.s[1] == 0 && r.s[2] == 0 && r.s[3] == 0)
-    refuse("its random stream state is all zero");
-  if (r.has_spare > 1) refuse("its random stream has_spare = " + std::to_string(r.has_spare));
-  if (std::find(action_map_.begin(), action_map_.end(), last_action) == action_map_.end())
-    refuse("its last action " + std::to_string(last_action) + " is not in this env's action set");
-  if (t < 0) refuse("its step count " + std::to_string(t) + " is negative");
-  if (max_steps_ > 0 && t > max_steps_)
-    refuse("its step count " + std::to_string(t) + " is past max_episode_steps " +
-           std::to_string(max_steps_));
-  if (!started) refuse("it is of an env that was never reset");
-
-  // The game's state, checked and assigned last; nothing below throws.
-  game_restore(in);
-  assert(in.remaining() == 0);
-  rng_.set_state(r);
+  // The game's state once reset, checked and assigned last; nothing below throws.
+  if (started) archive_game(ar);
+  if (!ar.reading()) return;
+  rng_ = rng;
   last_action_ = last_action;
   t_ = t;
   started_ = started;

@@ -10,27 +10,18 @@
 //   starts at 0 and, as in MinAtar, is not cleared by reset().
 // - One Rng stream per env, shared by the sticky draw and the game logic, as in MinAtar.
 // - An optional step cap truncates an episode (MinAtar itself registers none).
-// - snapshot() is a header (format tag, env id, the options a trajectory depends on), the
-//   stream, the last executed action, the step count and flags, then the game's state, all
-//   field by field (minatar_snapshot.hpp); restore() checks them all and assigns nothing
-//   unless every check passes.
+// - archive() names the env id and the options a trajectory depends on, the stream, the last
+//   executed action, the step count and flags, then (once reset) the game's state
+//   (minatar_archive.hpp); reading checks them all and assigns nothing unless every check passes.
 #pragma once
 
 #include <array>
 
 #include "envs/env.hpp"
+#include "envs/minatar/minatar_options.hpp"
 #include "tensor/rng.hpp"
 
 namespace orthorl::envs {
-
-class SnapshotReader;  // minatar_snapshot.hpp
-
-struct MinAtarOptions {
-  double sticky_action_prob = 0.1;  // probability of repeating the previous executed action
-  bool minimal_action_set = true;   // the game's minimal set; false: all six actions
-  bool difficulty_ramping = true;   // games with ramping speed up over time
-  int max_episode_steps = 0;        // truncation cap; 0 means none
-};
 
 class MinAtarEnv : public Env {
  public:
@@ -41,10 +32,9 @@ class MinAtarEnv : public Env {
   const Space& observation_space() const override { return obs_space_; }
   const Space& action_space() const override { return action_space_; }
   void reset(std::optional<uint64_t> seed, std::span<float> obs) override;
-  StepResult step(int action, std::span<float> obs) override;
+  StepResult step(ActionView action, std::span<float> obs) override;
   std::string render() const override;
-  std::string snapshot() const override;  // after reset() only
-  void restore(std::string_view bytes) override;
+  void archive(Archive& ar) override;
 
   int channels() const { return channels_; }
   const std::vector<int>& action_map() const { return action_map_; }  // agent -> full action
@@ -58,11 +48,10 @@ class MinAtarEnv : public Env {
   virtual void game_reset() = 0;
   virtual double game_step(int full_action, bool& terminal) = 0;
   virtual void game_observe(std::span<float> obs) const = 0;
-  // The game's part of a snapshot: game_snapshot appends the state with its visitor;
-  // game_restore reads one back and assigns it through set_game_state, which checks every
-  // field first (so the assignment is the last thing that may throw, and all or nothing).
-  virtual void game_snapshot(std::string& out) const = 0;
-  virtual void game_restore(SnapshotReader& in) = 0;
+  // The game's part of a checkpoint (archive_game_state): its state written, or read back and
+  // assigned through set_game_state, which checks every field first (so the assignment is the
+  // last thing that may throw, and all or nothing).
+  virtual void archive_game(Archive& ar) = 0;
 
   // obs index of cell (y, x) on channel c.
   int cell(int y, int x, int c) const { return (y * kGrid + x) * channels_ + c; }
@@ -73,7 +62,6 @@ class MinAtarEnv : public Env {
  private:
   void check_obs_buffer(std::span<float> obs) const;
   void observe(std::span<float> obs) const;
-  std::string pack() const;  // the snapshot's bytes, also before reset (restore needs its size)
 
   std::string id_;
   int channels_;

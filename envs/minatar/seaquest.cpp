@@ -15,7 +15,7 @@
 #include <string>
 
 #include "envs/minatar/games.hpp"
-#include "envs/minatar/minatar_snapshot.hpp"
+#include "tensor/archive.hpp"
 
 namespace orthorl::envs {
 
@@ -371,9 +371,8 @@ void Seaquest::game_observe(std::span<float> obs) const {
   for (int i = 0; i < s_.divers.size; ++i) draw(s_.divers[i], kChannelDiver);
 }
 
-// The state with its visitor; a restored one goes through set_game_state's checks.
-void Seaquest::game_snapshot(std::string& out) const { write_state(out, s_); }
-void Seaquest::game_restore(SnapshotReader& in) { set_game_state(read_state<SeaquestState>(in)); }
+// The state by name; a state read back goes through set_game_state's checks.
+void Seaquest::archive_game(Archive& ar) { archive_game_state(ar, *this, s_); }
 
 EnvPtr make_seaquest(const MinAtarOptions& opt) { return std::make_unique<Seaquest>(opt); }
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "envs/minatar/minatar_archive.hpp"
 #include "envs/minatar/minatar_env.hpp"
 
 namespace orthorl::envs {
@@ -23,14 +24,10 @@ struct SeaquestEntity {
   int move_timer = 0;  // divers, fish and enemy subs: steps until the next move
   int shot_timer = 0;  // enemy subs: steps until the next shot
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& e, F&& f) {
-    f(e.x);
-    f(e.y);
-    f(e.right);
-    f(e.move_timer);
-    f(e.shot_timer);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("x", x)("y", y)("right", right)("move_timer", move_timer)("shot_timer", shot_timer);
   }
 };
 
@@ -56,12 +53,15 @@ struct SeaquestList {
     --size;
   }
 
-  // The size, then all N slots (so a snapshot has one fixed size; slots past the size are
-  // never read by the game). S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& l, F&& f) {
-    f(l.size);
-    for (auto& e : l.items) SeaquestEntity::visit(e, f);
+  // The size, then the entities in use as "0", "1", ... (slots past the size are never read by
+  // the game), for checkpoints; a size that does not fit is refused before any entity is read.
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("size", size);
+    if (ar.reading() && (size < 0 || size > N))
+      ar.fail("size",
+              std::to_string(size) + " entities stored; this list holds 0 to " + std::to_string(N));
+    for (int i = 0; i < size; ++i) ar(std::to_string(i), items[size_t(i)]);
   }
 };
 
@@ -92,26 +92,16 @@ struct SeaquestState {
   int shot_timer = 0;          // the player's cool-down
   bool surface = true;         // at the surface since the last surfacing
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& s, F&& f) {
-    f(s.sub_x);
-    f(s.sub_y);
-    f(s.sub_right);
-    f(s.oxygen);
-    f(s.diver_count);
-    SeaquestList<kMaxFriendlyBullets>::visit(s.friendly_bullets, f);
-    SeaquestList<kMaxEnemyBullets>::visit(s.enemy_bullets, f);
-    SeaquestList<kMaxEnemies>::visit(s.fish, f);
-    SeaquestList<kMaxEnemies>::visit(s.subs, f);
-    SeaquestList<kMaxDivers>::visit(s.divers, f);
-    f(s.enemy_spawn_speed);
-    f(s.enemy_spawn_timer);
-    f(s.diver_spawn_timer);
-    f(s.move_speed);
-    f(s.ramp_index);
-    f(s.shot_timer);
-    f(s.surface);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("sub_x", sub_x)("sub_y", sub_y)("sub_right", sub_right);
+    ar("oxygen", oxygen)("diver_count", diver_count);
+    ar("friendly_bullets", friendly_bullets)("enemy_bullets", enemy_bullets);
+    ar("fish", fish)("subs", subs)("divers", divers);
+    ar("enemy_spawn_speed", enemy_spawn_speed)("enemy_spawn_timer", enemy_spawn_timer);
+    ar("diver_spawn_timer", diver_spawn_timer)("move_speed", move_speed);
+    ar("ramp_index", ramp_index)("shot_timer", shot_timer)("surface", surface);
   }
 };
 
@@ -127,8 +117,7 @@ class Seaquest : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
-  void game_snapshot(std::string& out) const override;
-  void game_restore(SnapshotReader& in) override;
+  void archive_game(Archive& ar) override;
 
  private:
   void spawn_enemy();

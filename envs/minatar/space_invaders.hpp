@@ -9,6 +9,7 @@
 
 #include <array>
 
+#include "envs/minatar/minatar_archive.hpp"
 #include "envs/minatar/minatar_env.hpp"
 
 namespace orthorl::envs {
@@ -28,23 +29,16 @@ struct SpaceInvadersState {
   int shot_timer = 0;         // the cannon's cool-down
   int ramp_index = 0;         // waves cleared with a speed-up
 
-  // Every field in a fixed order, for snapshots (minatar_snapshot.hpp); S is this type or const.
-  template <typename S, typename F>
-  static void visit(S& s, F&& f) {
-    const auto map = [&f](auto& m) {
-      for (auto& row : m)
-        for (auto& b : row) f(b);
-    };
-    f(s.pos);
-    map(s.aliens);
-    map(s.friendly_bullets);
-    map(s.enemy_bullets);
-    f(s.alien_dir);
-    f(s.move_interval);
-    f(s.alien_move_timer);
-    f(s.alien_shot_timer);
-    f(s.shot_timer);
-    f(s.ramp_index);
+  // Every field by name, for checkpoints (minatar_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& ar) {
+    ar("pos", pos);
+    archive_grid(ar, "aliens", aliens);
+    archive_grid(ar, "friendly_bullets", friendly_bullets);
+    archive_grid(ar, "enemy_bullets", enemy_bullets);
+    ar("alien_dir", alien_dir)("move_interval", move_interval);
+    ar("alien_move_timer", alien_move_timer)("alien_shot_timer", alien_shot_timer);
+    ar("shot_timer", shot_timer)("ramp_index", ramp_index);
   }
 };
 
@@ -60,8 +54,7 @@ class SpaceInvaders : public MinAtarEnv {
   void game_reset() override;
   double game_step(int full_action, bool& terminal) override;
   void game_observe(std::span<float> obs) const override;
-  void game_snapshot(std::string& out) const override;
-  void game_restore(SnapshotReader& in) override;
+  void archive_game(Archive& ar) override;
 
  private:
   SpaceInvadersState s_;

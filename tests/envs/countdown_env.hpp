@@ -42,10 +42,10 @@ class CountdownEnv : public envs::Env {
     observe(obs);
   }
 
-  envs::StepResult step(int action, std::span<float> obs) override {
+  envs::StepResult step(envs::ActionView action, std::span<float> obs) override {
     if (ended_ && !faults_.step_after_end) throw std::logic_error("Countdown: step after the end");
-    if (!action_space_.contains(action) && !faults_.accept_bad_actions)
-      throw std::invalid_argument("Countdown: action " + std::to_string(action));
+    if (!action_space_.refusal(action).empty() && !faults_.accept_bad_actions)
+      throw std::invalid_argument("Countdown: action " + action.str());
     ++t_;
     envs::StepResult r;
     r.reward = t_;

@@ -76,8 +76,14 @@ TEST_CASE("the env checker catches actions outside the space being accepted") {
 }
 
 TEST_CASE("the env checker catches a malformed observation space and stops there") {
+  // (Space::box refuses such bounds; a space can still be written by hand.)
   struct BadSpace : CountdownEnv {
-    orthorl::envs::Space space = orthorl::envs::Space::box({2}, {0, 1}, {1, 0});
+    orthorl::envs::Space space = [] {
+      orthorl::envs::Space s = orthorl::envs::Space::box({2}, {0, 0}, {1, 1});
+      s.low[1] = 1;
+      s.high[1] = 0;
+      return s;
+    }();
     const orthorl::envs::Space& observation_space() const override { return space; }
   } env;
   const auto results = check_env(env);

@@ -5,6 +5,7 @@
 
 #include "countdown_env.hpp"
 #include "envs/classic/cartpole.hpp"
+#include "envs/classic/pendulum.hpp"
 #include "envs/random_policy.hpp"
 
 using orthorl::envs::random_policy_stats;
@@ -54,4 +55,15 @@ TEST_CASE("CartPole-v1's random policy lasts about 22 steps, as Gymnasium's does
   CHECK(s.mean_length > 20.5);
   CHECK(s.mean_length < 23.5);
   CHECK(s.truncated_episodes == 0);
+}
+
+TEST_CASE("Pendulum-v1's random torques run 200 steps an episode for about -1200") {
+  // Uniform torques in [-2, 2] from the action space; Gymnasium's random Pendulum-v1 returns
+  // lie around -1200 an episode.
+  orthorl::envs::Pendulum env;
+  const auto s = random_policy_stats(env, 200, 0);
+  CHECK(s.mean_length == 200);
+  CHECK(s.truncated_episodes == 200);
+  CHECK(s.mean_return > -1500);
+  CHECK(s.mean_return < -900);
 }

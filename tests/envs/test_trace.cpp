@@ -7,8 +7,10 @@
 
 #include "countdown_env.hpp"
 #include "envs/classic/cartpole.hpp"
+#include "envs/classic/pendulum.hpp"
 #include "envs/trace.hpp"
 #include "golden_trajectory.hpp"
+#include "tensor/error.hpp"
 
 using orthorl::envs::CartPole;
 using orthorl::envs::to_json;
@@ -63,8 +65,9 @@ TEST_CASE("env trace writes 17 significant digits") {
 TEST_CASE("env trace refuses an action outside the space before stepping, and bad states") {
   CartPole env;
   CHECK_THROWS_WITH_AS(trace(env, {}, std::vector<int>{1, 0, 2}),
-                       "CartPole-v1: action 2 (number 2 in the list) is outside Discrete(2)",
-                       std::invalid_argument);
+                       "CartPole-v1: action number 2 in the list: action 2 is outside "
+                       "Discrete(2)",
+                       orthorl::InputError);
   CHECK_THROWS_AS(trace(env, std::vector<double>{0, 0}, std::vector<int>{1}),
                   std::invalid_argument);
 }
@@ -79,4 +82,29 @@ TEST_CASE("env trace of an env that keeps its state private writes an empty stat
   CHECK(j["state"].empty());
   CHECK(j["obs"].size() == 2);
   CHECK_THROWS_AS(trace(env, std::vector<double>{1.0}, std::vector<int>{0}), std::invalid_argument);
+}
+
+TEST_CASE("env trace of a Box action space takes one action of numel floats after another") {
+  orthorl::envs::Pendulum env, replay;
+  const std::vector<float> u = {0.5f, -3.0f, 2.0f};
+  const auto steps = trace(env, std::vector<double>{1.0, 0.0}, u, 2);
+  REQUIRE(steps.size() == 3);
+  // The same as stepping by hand; -3 is clipped to -2 by the env, as Gymnasium does.
+  std::vector<float> obs(3);
+  replay.reset(2, obs);
+  replay.set_state(std::vector<double>{1.0, 0.0});
+  for (size_t t = 0; t < 3; ++t) {
+    const float ut = t == 1 ? -2.0f : u[t];
+    const auto r = replay.step(std::span<const float>(&ut, 1), obs);
+    CHECK(steps[t].obs == obs);
+    CHECK(steps[t].state == replay.state());
+    CHECK(steps[t].result.reward == r.reward);
+  }
+  CHECK_THROWS_WITH_AS(trace(env, {}, std::vector<float>{0, std::nanf("")}),
+                       "Pendulum-v1: action number 1 in the list: action element 0 = nan is not "
+                       "finite; bounds [-2, 2]",
+                       orthorl::InputError);
+  CHECK_THROWS_AS(trace(env, {}, std::vector<int>{0}), orthorl::InputError);
+  CartPole cartpole;
+  CHECK_THROWS_AS(trace(cartpole, {}, std::vector<float>{0}), orthorl::InputError);
 }

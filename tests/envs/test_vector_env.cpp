@@ -11,12 +11,20 @@
 
 #include "countdown_env.hpp"
 #include "envs/classic/cartpole.hpp"
+#include "envs/classic/pendulum.hpp"
+#include "envs/registry.hpp"
 #include "envs/vector_env.hpp"
+#include "tensor/archive.hpp"
+#include "tensor/error.hpp"
 #include "tensor/rng.hpp"
 
+using orthorl::Archive;
 using orthorl::Rng;
+using orthorl::RunError;
 using orthorl::envs::CartPole;
+using orthorl::envs::EnvOptions;
 using orthorl::envs::EnvPtr;
+using orthorl::envs::Pendulum;
 using orthorl::envs::VectorEnv;
 using orthorl::test::CountdownEnv;
 
@@ -24,19 +32,22 @@ using orthorl::test::CountdownEnv;
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
-void* operator new(std::size_t n) {
+// None of the three inlined: GCC would see malloc() and free() at the call sites and warn that
+// they do not match new and delete.
+[[gnu::noinline]] void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 EnvPtr make_cartpole() { return std::make_unique<CartPole>(); }
+EnvPtr make_pendulum() { return std::make_unique<Pendulum>(); }
 
 // Every output of one step, as bytes.
-std::vector<unsigned char> snapshot(const VectorEnv& v) {
+std::vector<unsigned char> outputs(const VectorEnv& v) {
   std::vector<unsigned char> out;
   auto add = [&out](const void* p, size_t n) {
     const auto* b = static_cast<const unsigned char*>(p);
@@ -49,6 +60,35 @@ std::vector<unsigned char> snapshot(const VectorEnv& v) {
   add(v.truncated().data(), v.truncated().size_bytes());
   add(v.episode_return().data(), v.episode_return().size_bytes());
   add(v.episode_length().data(), v.episode_length().size_bytes());
+  return out;
+}
+// n random torques per copy in [-3, 3], so that some are clipped.
+std::vector<float> torques(Rng& rng, int n) {
+  std::vector<float> u = std::vector<float>(size_t(n));
+  for (float& x : u) x = float(rng.uniform(-3, 3));
+  return u;
+}
+
+// Steps of random actions (indices or Box floats, from a stream of its own) and every output of
+// them, as bytes.
+std::vector<unsigned char> record(VectorEnv& v, uint64_t seed, int steps) {
+  Rng rng(seed, Rng::kStreamAgent);
+  const orthorl::envs::Space& space = v.action_space();
+  std::vector<int> a(size_t(v.num_envs()));
+  std::vector<float> box(size_t(v.num_envs()) * v.action_size());
+  std::vector<unsigned char> out;
+  for (int t = 0; t < steps; ++t) {
+    if (space.kind == orthorl::envs::Space::Kind::kDiscrete) {
+      for (int& x : a) x = int(rng.integer(uint64_t(space.n)));
+      v.step(a);
+    } else {
+      for (size_t i = 0; i < size_t(v.num_envs()); ++i)
+        space.sample(rng, std::span<float>(box).subspan(i * v.action_size(), v.action_size()));
+      v.step(box);
+    }
+    const std::vector<unsigned char> o = outputs(v);
+    out.insert(out.end(), o.begin(), o.end());
+  }
   return out;
 }
 }  // namespace
@@ -154,8 +194,8 @@ TEST_CASE("vector env results are the same bytes on one, two and three threads")
     one.step(a);
     two.step(a);
     three.step(a);
-    REQUIRE(snapshot(one) == snapshot(two));
-    REQUIRE(snapshot(one) == snapshot(three));
+    REQUIRE(outputs(one) == outputs(two));
+    REQUIRE(outputs(one) == outputs(three));
     for (int i = 0; i < 16; ++i) episodes += one.done(i);
   }
   CHECK(episodes > 100);
@@ -227,4 +267,189 @@ TEST_CASE("vector env makes its copies in order, each on the thread that steps i
   // (Copy 1 opens block 1 of [0, 1), [1, 3), [3, 5); block 2 is never started.)
   CHECK_THROWS_WITH_AS(VectorEnv(5, failing, 3), "factory failed on copy 1", std::runtime_error);
   CHECK(calls == 2);
+}
+
+TEST_CASE("vector env Box actions: copy i steps with row i, the same bytes at 1, 2 and 3 threads") {
+  VectorEnv one(7, make_pendulum, 1), two(7, make_pendulum, 2), three(7, make_pendulum, 3);
+  REQUIRE(one.action_size() == 1);
+  one.reset(5);
+  two.reset(5);
+  three.reset(5);
+  // The copies against single Pendulums seeded by the vector env's rule, stepped alike.
+  std::vector<Pendulum> single(7);
+  std::vector<float> obs(3);
+  for (int i = 0; i < 7; ++i) single[size_t(i)].reset(Rng(5, Rng::kStreamEnv + i).next(), obs);
+  Rng rng(5, Rng::kStreamAgent);
+  int ended = 0;
+  for (int t = 1; t <= 450; ++t) {
+    const std::vector<float> u = torques(rng, 7);
+    one.step(u);
+    two.step(u);
+    three.step(u);
+    REQUIRE(outputs(one) == outputs(two));
+    REQUIRE(outputs(one) == outputs(three));
+    for (int i = 0; i < 7; ++i) {
+      const auto r = single[size_t(i)].step(std::span<const float>(u).subspan(size_t(i), 1), obs);
+      REQUIRE(std::memcmp(one.final_obs().data() + 3 * i, obs.data(), sizeof(float) * 3) == 0);
+      REQUIRE(one.rewards()[i] == r.reward);
+      REQUIRE(bool(one.truncated()[i]) == r.truncated);
+      if (r.done()) single[size_t(i)].reset(std::nullopt, obs);
+      REQUIRE(std::memcmp(one.obs().data() + 3 * i, obs.data(), sizeof(float) * 3) == 0);
+    }
+    ended += one.done(0);
+  }
+  CHECK(ended == 2);  // truncated on steps 200 and 400
+}
+
+TEST_CASE("a truncated Pendulum copy autoresets in the step and keeps its final observation") {
+  VectorEnv v(2, make_pendulum, 2);
+  v.reset(3);
+  Rng rng(3, Rng::kStreamAgent);
+  double returns[2] = {0, 0};
+  for (int t = 1; t <= 200; ++t) {
+    v.step(torques(rng, 2));
+    for (int i = 0; i < 2; ++i) returns[i] += v.rewards()[i];
+    if (t < 200) REQUIRE_FALSE(v.done(0));
+  }
+  for (int i = 0; i < 2; ++i) {
+    CHECK(v.truncated()[i]);
+    CHECK_FALSE(v.terminated()[i]);
+    CHECK(v.episode_length()[i] == 200);
+    CHECK(v.episode_return()[i] == returns[i]);
+    CHECK(std::memcmp(v.final_obs().data() + 3 * i, v.obs().data() + 3 * i, 12) != 0);
+  }
+  v.step(torques(rng, 2));
+  CHECK_FALSE(v.done(0));
+}
+
+TEST_CASE("a vector env step with Box actions allocates nothing on the heap") {
+  VectorEnv v(8, make_pendulum, 2);
+  v.reset(3);
+  std::vector<float> u(8, 0.5f);
+  for (int t = 0; t < 50; ++t) v.step(u);
+  const long before = g_allocations.load();
+  for (int t = 0; t < 2000; ++t) {
+    u[size_t(t % 8)] = -u[size_t(t % 8)];
+    v.step(u);
+  }
+  CHECK(g_allocations.load() == before);
+}
+
+TEST_CASE("vector env refuses bad Box actions and actions of the other kind before stepping") {
+  VectorEnv v(3, make_pendulum, 2);
+  CHECK_THROWS_AS(v.step(std::vector<float>(3, 0.0f)), std::logic_error);
+  v.reset(0);
+  const std::vector<float> before(v.obs().begin(), v.obs().end());
+  CHECK_THROWS_WITH_AS(v.step(std::vector<float>(2, 0.0f)),
+                       "VectorEnv: got 2 floats, expected 3 copies x 1 for Box(1,) float32",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(v.step(std::vector<float>{0, std::nanf(""), 0}),
+                       "VectorEnv: copy 1: action element 0 = nan is not finite; bounds [-2, 2]",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(v.step(std::vector<int>{0, 0, 0}),
+                       "VectorEnv: index actions for Box(1,) float32; step with 1 floats per copy",
+                       std::invalid_argument);
+  CHECK(std::vector<float>(v.obs().begin(), v.obs().end()) == before);
+  // A torque beyond the bounds is each copy's to clip (Pendulum does).
+  CHECK_NOTHROW(v.step(std::vector<float>{5, -5, 0}));
+  VectorEnv d(2, make_cartpole, 1);
+  d.reset(0);
+  CHECK_THROWS_WITH_AS(d.step(std::vector<float>{0, 0}),
+                       "VectorEnv: float actions for Discrete(2); step with one index per copy",
+                       std::invalid_argument);
+}
+
+TEST_CASE("a restored vector env continues with the same bytes: classic control and MinAtar") {
+  for (const std::string& id : orthorl::envs::registered_ids()) {
+    CAPTURE(id);
+    const auto factory = [&id] { return orthorl::envs::make(id); };
+    VectorEnv v(4, factory, 2);
+    v.reset(8);
+    record(v, 1, 250);
+    const std::string snap = v.snapshot();
+    const std::vector<unsigned char> original = record(v, 2, 300);
+    // Into a fresh vector env of the same envs, and into the original, which has moved on.
+    VectorEnv w(4, factory, 1);
+    w.restore(snap);
+    CHECK(w.snapshot() == snap);
+    CHECK(record(w, 2, 300) == original);
+    v.restore(snap);
+    CHECK(record(v, 2, 300) == original);
+  }
+}
+
+TEST_CASE("a vector env archives as one field among others of a bigger checkpoint") {
+  VectorEnv v(3, make_pendulum, 1), w(3, make_pendulum, 1);
+  v.reset(2);
+  record(v, 2, 30);
+  Archive out = Archive::writer();
+  out("steps", 30);
+  out("envs", v);
+  out("after", 1.5);
+  Archive in = Archive::reader(out.bytes(), "checkpoint");
+  int steps = 0;
+  double after = 0;
+  in("steps", steps)("envs", w)("after", after);
+  in.expect_end();
+  CHECK(steps == 30);
+  CHECK(after == 1.5);
+  CHECK(w.snapshot() == v.snapshot());
+}
+
+TEST_CASE("a truncated, flipped or foreign vector env snapshot is refused and changes nothing") {
+  VectorEnv v(3, make_cartpole, 1), four(4, make_cartpole, 1), pendulums(3, make_pendulum, 1);
+  v.reset(4);
+  four.reset(4);
+  pendulums.reset(4);
+  record(v, 4, 20);
+  const std::string before = v.snapshot();
+  const std::string snap = [] {
+    VectorEnv other(3, make_cartpole, 1);
+    other.reset(5);
+    return other.snapshot();
+  }();
+  CHECK_THROWS_WITH_AS(v.restore(snap.substr(0, snap.size() / 2)),
+                       doctest::Contains("truncated or padded"), RunError);
+  std::string flipped = snap;
+  flipped[snap.size() / 2] ^= 4;
+  CHECK_THROWS_WITH_AS(v.restore(flipped), doctest::Contains("checksum mismatch"), RunError);
+  CHECK_THROWS_WITH_AS(v.restore(four.snapshot()),
+                       "VectorEnv snapshot: field 'num_envs': the checkpoint has 4, this env has 3",
+                       RunError);
+  CHECK_THROWS_WITH_AS(v.restore(pendulums.snapshot()),
+                       "VectorEnv snapshot: field 'obs_size': the checkpoint has 3, this env has 4",
+                       RunError);
+  CHECK(v.snapshot() == before);
+  // Copies without checkpoints say so.
+  VectorEnv countdown(
+      2, [] { return std::make_unique<CountdownEnv>(); }, 1);
+  CHECK_THROWS_AS(countdown.snapshot(), std::invalid_argument);
+}
+
+TEST_CASE("a vector env restore that fails part-way puts every copy back as it was") {
+  // Copy 2 of the source has other options than the target's: copies 0 and 1 restore, copy 2
+  // refuses its part, and the copies already restored roll back.
+  const auto breakout = [](const char* sticky) {
+    return orthorl::envs::make("Breakout-MinAtar",
+                               EnvOptions::parse(std::vector<std::string>{sticky}));
+  };
+  int made = 0;
+  VectorEnv source(
+      3, [&] { return breakout(made++ == 2 ? "sticky_action_prob=0" : "sticky_action_prob=0.1"); },
+      1);
+  VectorEnv target(
+      3, [&] { return breakout("sticky_action_prob=0.1"); }, 1);
+  source.reset(4);
+  target.reset(5);
+  record(target, 5, 40);
+  const std::string before = target.snapshot();
+  CHECK_THROWS_WITH_AS(target.restore(source.snapshot()),
+                       doctest::Contains("field 'envs/2/sticky_action_prob'"), RunError);
+  CHECK(target.snapshot() == before);
+  // The same through archive(), as part of a bigger checkpoint.
+  Archive out = Archive::writer();
+  out("envs", source);
+  Archive in = Archive::reader(out.bytes(), "checkpoint");
+  CHECK_THROWS_AS(in("envs", target), RunError);
+  CHECK(target.snapshot() == before);
 }

@@ -32,7 +32,7 @@ class ThreeStepEnv : public envs::Env {
     t_ = 0;
     o[0] = 0;
   }
-  envs::StepResult step(int, std::span<float> o) override {
+  envs::StepResult step(envs::ActionView, std::span<float> o) override {
     ++t_;
     o[0] = float(t_);
     envs::StepResult r;
