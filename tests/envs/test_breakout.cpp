@@ -264,40 +264,13 @@ TEST_CASE("Breakout offers the minimal set n, l, r and the full six-action set")
   CHECK(c.env.game_state().paddle == 5);
 }
 
-TEST_CASE("Breakout passes the env checker with both action sets") {
-  for (bool minimal : {true, false}) {
-    MinAtarOptions o;
-    o.minimal_action_set = minimal;
-    Breakout env{o};
-    for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env)) {
-      INFO((minimal ? "minimal: " : "full: ") << r.name << ": " << r.detail);
-      CHECK(r.ok);
-    }
-  }
-}
-
-TEST_CASE("Breakout with the same seed repeats its trajectory and different seeds differ") {
-  auto run = [](uint64_t seed, bool minimal) {
-    MinAtarOptions o;
-    o.minimal_action_set = minimal;
-    Breakout env{o};
-    Obs obs(400);
-    Rng actions(7, Rng::kStreamAgent);
-    std::vector<float> trace;
-    env.reset(seed, obs);
-    for (int t = 0; t < 3000; ++t) {
-      const auto r = env.step(int(actions.integer(uint64_t(env.action_space().n))), obs);
-      trace.insert(trace.end(), obs.begin(), obs.end());
-      trace.push_back(float(r.reward));
-      if (r.done()) env.reset(std::nullopt, obs);
-    }
-    return trace;
-  };
-  for (bool minimal : {true, false}) {
-    const auto first = run(11, minimal);
-    CHECK(run(11, minimal) == first);
-    CHECK(run(12, minimal) != first);
-  }
+TEST_CASE("Breakout passes the env checker with the full action set") {
+  // (The registry's test runs the checker on the default, minimal set.)
+  MinAtarOptions o;
+  o.minimal_action_set = false;
+  Breakout env{o};
+  for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env))
+    CHECK_MESSAGE(r.ok, r.name << ": " << r.detail);
 }
 
 TEST_CASE("Breakout observations stay inside the space over thousands of random steps") {

@@ -483,19 +483,16 @@ TEST_CASE("Seaquest's minimal action set is the full six-action set") {
   CHECK(orthorl::envs::make_seaquest(minimal)->id() == "Seaquest-MinAtar");
 }
 
-TEST_CASE("Seaquest passes the env checker with both action sets, over 1000-step trajectories") {
-  // The checker compares two runs from one seed byte for byte, and runs from two seeds.
+TEST_CASE("Seaquest passes the env checker with the full action set, over 1000-step trajectories") {
+  // (The registry's test runs the checker on the default, minimal set.)
+  // Its seed checks compare 1000-step trajectories.
   orthorl::envs::CheckOptions opt;
   opt.trajectory_steps = 1000;
-  for (bool minimal : {true, false}) {
-    MinAtarOptions o;
-    o.minimal_action_set = minimal;
-    Seaquest env{o};
-    for (const auto& r : orthorl::envs::check_env(env, opt)) {
-      INFO(r.name << ": " << r.detail);
-      CHECK(r.ok);
-    }
-  }
+  MinAtarOptions o;
+  o.minimal_action_set = false;
+  Seaquest env{o};
+  for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env, opt))
+    CHECK_MESSAGE(r.ok, r.name << ": " << r.detail);
 }
 
 TEST_CASE("Seaquest observations stay inside the space over thousands of random steps") {

@@ -353,19 +353,16 @@ TEST_CASE("SpaceInvaders offers the minimal set n, l, r, f and the full six-acti
 }
 
 TEST_CASE(
-    "SpaceInvaders passes the env checker with both action sets, over 1000-step trajectories") {
-  // The checker compares two runs from one seed byte for byte, and runs from two seeds.
+    "SpaceInvaders passes the env checker with the full action set, over 1000-step trajectories") {
+  // (The registry's test runs the checker on the default, minimal set.)
+  // Its seed checks compare 1000-step trajectories.
   orthorl::envs::CheckOptions opt;
   opt.trajectory_steps = 1000;
-  for (bool minimal : {true, false}) {
-    MinAtarOptions o;
-    o.minimal_action_set = minimal;
-    SpaceInvaders env{o};
-    for (const auto& r : orthorl::envs::check_env(env, opt)) {
-      INFO(r.name << ": " << r.detail);
-      CHECK(r.ok);
-    }
-  }
+  MinAtarOptions o;
+  o.minimal_action_set = false;
+  SpaceInvaders env{o};
+  for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env, opt))
+    CHECK_MESSAGE(r.ok, r.name << ": " << r.detail);
 }
 
 TEST_CASE("SpaceInvaders observations stay inside the space over thousands of random steps") {
