@@ -179,9 +179,7 @@ void DqnAgent::archive(Archive& ar) {
   ar("train_episodes", train_episodes_)("loss_sum", loss_sum_)("q_sum", q_sum_);
   ar("updates", updates_);
   ar("online", online_)("target", target_)("adam", adam_)("buffer", buffer_)("rng", rng_);
-  std::string envs = ar.reading() ? std::string() : envs_.snapshot();
-  ar("envs", envs);
-  if (ar.reading()) envs_.restore(envs);
+  ar("envs", envs_);
 }
 
 TrainResult train_dqn(const DqnExperiment& c, uint64_t seed, const TrainOptions& options) {

@@ -18,8 +18,6 @@ Evaluator::Evaluator(const RunConfig& c)
 Evaluation Evaluator::run(uint64_t evaluation_index, const Policy& policy) {
   const int e = envs_.num_envs(), o = envs_.obs_size();
   const bool discrete = envs_.action_space().kind == envs::Space::Kind::kDiscrete;
-  ORTHORL_CHECK(discrete, "Evaluator: " + envs_.action_space().str() +
-                              " actions; the evaluator steps discrete action spaces");
   const int num_actions = envs_.action_space().n;
   envs_.reset(kEvalSeed + evaluation_index);
   Rng rng(kEvalSeed + evaluation_index, Rng::kStreamAgent);
@@ -34,7 +32,7 @@ Evaluation Evaluator::run(uint64_t evaluation_index, const Policy& policy) {
     obs_.resize(Shape{e, o});
     std::copy(envs_.obs().begin(), envs_.obs().end(), obs_.data());
     policy(obs_, step_);
-    if (test_epsilon_ > 0)
+    if (discrete && test_epsilon_ > 0)
       for (int i = 0; i < e; ++i)
         if (rng.uniform() < test_epsilon_) step_.actions[i] = int(rng.integer(uint64_t(num_actions)));
     // Features of the running episodes, every 10th step.
@@ -50,7 +48,11 @@ Evaluation Evaluator::run(uint64_t evaluation_index, const Policy& policy) {
           ++rows;
         }
     }
-    envs_.step(step_.actions);
+    if (discrete) {
+      envs_.step(std::span<const int>(step_.actions));
+    } else {
+      envs_.step(std::span<const float>(step_.box));
+    }
     for (int i = 0; i < e; ++i)
       if (running[i]) {
         out.returns[i] += envs_.rewards()[i];

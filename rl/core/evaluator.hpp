@@ -6,7 +6,7 @@
 // per env). Each step the policy maps the running batch of observations to actions (greedy for
 // DQN, the mode for PPO) and hands over the features z and h it computed; with test_epsilon > 0
 // a discrete action is replaced by a uniform one with that probability (Rng(kEvalSeed + e,
-// Rng::kStreamAgent)). Every 10th step the features of the episodes still running are kept, up
+// Rng::kStreamAgent)); Box actions go to the envs as the policy gives them. Every 10th step the features of the episodes still running are kept, up
 // to kMaxFeatureRows rows: the batch that the effective rank and the norms are computed from.
 #pragma once
 
@@ -24,9 +24,10 @@ namespace orthorl::rl {
 inline constexpr uint64_t kEvalSeed = 1'000'000'007;
 inline constexpr int kMaxFeatureRows = 2048;
 
-// What a policy hands back for one batch of observations.
+// What a policy hands back for one batch of observations: the actions of the env's kind.
 struct PolicyStep {
   std::vector<int> actions;   // (E) Discrete actions
+  std::vector<float> box;     // (E, numel) Box actions, row-major
   const Tensor* z = nullptr;  // (E, D) encoder features of this batch
   const Tensor* h = nullptr;  // (E, k) bottleneck features
 };
