@@ -29,7 +29,7 @@ void note_new() {
     g_new_calls.fetch_add(1, std::memory_order_relaxed);
 }
 
-void note_malloc() {
+[[maybe_unused]] void note_malloc() {
   if (g_counting.load(std::memory_order_relaxed))
     g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
 }

@@ -55,7 +55,8 @@ TEST_CASE("evaluation e depends on e alone, so every seed is scored on the same 
   a.run(4, policy);
   CHECK(b.run(3, policy).z == first.z);
   CHECK(a.run(3, policy).returns == first.returns);
-  CHECK(a.run(5, policy).z != first.z);
+  const Evaluation other = a.run(5, policy);
+  CHECK((other.z.rows() != first.z.rows() || other.z != first.z));
 }
 
 TEST_CASE("a Box action space is evaluated with the policy's float actions") {
