@@ -31,9 +31,9 @@ class ActionView {
   // Both implicit, so that an int or a span of floats is an action as it stands.
   ActionView(int index) : index_or_size_(index) {}
   ActionView(std::span<const float> values)
-      : values_(values.data()), index_or_size_(int(values.size())), box_(true) {}
+      : values_(values.data()), index_or_size_(int(values.size())), box_(1) {}
 
-  bool is_discrete() const { return !box_; }
+  bool is_discrete() const { return box_ == 0; }
   int index() const { return index_or_size_; }  // Discrete only
   std::span<const float> values() const {       // Box only
     return {values_, box_ ? size_t(index_or_size_) : 0};
@@ -41,10 +41,11 @@ class ActionView {
   std::string str() const;  // "3" or "[0.5, -2]"
 
  private:
-  // Sixteen bytes, so that a step passes the view in two registers.
+  // Sixteen bytes without padding, so that a step passes the view in two registers and making
+  // one from an index is a single move (a bool here would leave padding bytes to preserve).
   const float* values_ = nullptr;
   int index_or_size_ = 0;
-  bool box_ = false;
+  int box_ = 0;  // 1 for a Box action
 };
 
 // An observation or action space: Discrete(n), or a Box with shape, bounds and dtype.
