@@ -37,15 +37,15 @@ void check_obs_size(std::span<float> obs) {
 }
 
 // Why a step cannot run: before reset, after the end, a short buffer or an action other than 0
-// and 1, in that order. One call off the hot path for all of them keeps the step's registers
-// free.
-[[noreturn, gnu::cold, gnu::noinline]] void refuse_step(bool started, bool ended,
-                                                        std::span<float> obs, const Space& space,
+// and 1, in that order. One call off the hot path for all of them, with few arguments, leaves
+// the step its registers.
+[[noreturn, gnu::cold, gnu::noinline]] void refuse_step(bool started, bool ended, size_t obs_size,
                                                         ActionView action) {
   if (!started) throw std::logic_error("CartPole-v1: step() before reset()");
   if (ended) throw std::logic_error("CartPole-v1: step() after the episode ended; call reset()");
-  check_obs_size(obs);
-  if (!action.is_discrete()) throw std::invalid_argument("CartPole-v1: " + space.refusal(action));
+  if (obs_size != 4) throw_obs_size(obs_size);
+  if (!action.is_discrete())
+    throw std::invalid_argument("CartPole-v1: " + Space::discrete(2).refusal(action));
   throw std::invalid_argument("CartPole-v1: action " + std::to_string(action.index()) +
                               " is outside Discrete(2); accepted: 0 (left), 1 (right)");
 }
@@ -81,7 +81,7 @@ void CartPole::reset(std::optional<uint64_t> seed, std::span<float> obs) {
 StepResult CartPole::step(ActionView action, std::span<float> obs) {
   if (!started_ || ended_ || obs.size() != 4 || !action.is_discrete() ||
       unsigned(action.index()) > 1) [[unlikely]]
-    refuse_step(started_, ended_, obs, action_space_, action);
+    refuse_step(started_, ended_, obs.size(), action);
   auto [x, x_dot, theta, theta_dot] = s_;
 
   // Accelerations, in Gymnasium's order of operations.
