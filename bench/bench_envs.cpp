@@ -2,23 +2,24 @@
 // thread, the observation written every step, random actions (indices, or a Box's floats)
 // drawn before the timed loop, ended episodes reset without a seed.
 // BM_VectorEnv_step/<id>/threads:T: env steps per second of a VectorEnv of 64 copies on T threads
-// (wall-clock time; the speed-up is the ratio of the threads:2 and threads:1 rates).
-// BM_ForkJoin/<how>: one two-thread parallel loop over 64 items that each store one int, on OpenMP
-// (`omp parallel for`, libgomp) and on the ThreadTeam VectorEnv steps on: the fixed cost of a
-// parallel vector step. BM_RoundTrip: one cache-line round trip between two threads, the floor
-// under any fork and join.
+// (wall-clock time) at the default threshold, and .../threads:2/parallel with every step in
+// parallel (VectorEnv's parallel_above = 0): what the threshold saves or would give up.
+// BM_ForkJoin_openmp: one two-thread `omp parallel for` over 64 items that each store one int,
+// the fixed cost of a parallel vector step. BM_RoundTrip: one cache-line round trip between two
+// threads, the floor under any fork and join.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <chrono>
 #include <span>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "envs/registry.hpp"
 #include "envs/vector_env.hpp"
 #include "tensor/rng.hpp"
-#include "tensor/thread_team.hpp"
 
 namespace {
 using orthorl::Rng;
@@ -90,10 +91,11 @@ void time_vector_steps(benchmark::State& state, envs::VectorEnv& v, const std::v
   state.SetItemsProcessed(int64_t(state.iterations()) * kVectorCopies);
 }
 
-void BM_VectorEnv_step(benchmark::State& state, const std::string& id, int threads) {
+void BM_VectorEnv_step(benchmark::State& state, const std::string& id, int threads,
+                       std::chrono::nanoseconds parallel_above) {
   // Set up: 64 copies and a block of actions per step.
   envs::VectorEnv v(
-      kVectorCopies, [&id] { return envs::make(id); }, threads);
+      kVectorCopies, [&id] { return envs::make(id); }, threads, parallel_above);
   const envs::Space& space = v.action_space();
   v.reset(0);
   const size_t rows = size_t(kActionRows) * kVectorCopies;
@@ -112,16 +114,6 @@ void BM_ForkJoin_openmp(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ForkJoin_openmp)->UseRealTime();
-
-void BM_ForkJoin_team(benchmark::State& state) {
-  orthorl::ThreadTeam team(2);
-  std::vector<int> slots(kVectorCopies);
-  for (auto _ : state) {
-    team.run(kVectorCopies, [&slots](int i) { slots[size_t(i)] = i; });
-    benchmark::DoNotOptimize(slots.data());
-  }
-}
-BENCHMARK(BM_ForkJoin_team)->UseRealTime();
 
 // One cache-line round trip between two threads: the caller stores a counter, the other thread
 // sees it and stores it back on a line of its own. A fork and join hands over twice, so this is
@@ -158,10 +150,12 @@ int main(int argc, char** argv) {
   for (const std::string& id : envs::registered_ids())
     benchmark::RegisterBenchmark(("BM_Env_step/" + id).c_str(), BM_Env_step, id);
   for (const std::string& id : envs::registered_ids())
-    for (int threads : {1, 2})
-      benchmark::RegisterBenchmark(
-          ("BM_VectorEnv_step/" + id + "/threads:" + std::to_string(threads)).c_str(),
-          BM_VectorEnv_step, id, threads)
+    for (const auto& [name, threads, above] :
+         {std::tuple{"threads:1", 1, envs::VectorEnv::kParallelAbove},
+          std::tuple{"threads:2", 2, envs::VectorEnv::kParallelAbove},
+          std::tuple{"threads:2/parallel", 2, std::chrono::nanoseconds(0)}})
+      benchmark::RegisterBenchmark(("BM_VectorEnv_step/" + id + "/" + name).c_str(),
+                                   BM_VectorEnv_step, id, threads, above)
           ->UseRealTime();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

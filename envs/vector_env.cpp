@@ -12,39 +12,17 @@
 
 namespace orthorl::envs {
 
-VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
+VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads,
+                     std::chrono::nanoseconds parallel_above)
+    : threads_(num_threads > 0 ? num_threads : omp_get_max_threads()),
+      parallel_above_(parallel_above) {
   if (n <= 0) throw std::invalid_argument("VectorEnv: n must be >= 1, got " + std::to_string(n));
   if (num_threads < 0)
     throw std::invalid_argument("VectorEnv: num_threads must be >= 0 (0 = OpenMP's default), got " +
                                 std::to_string(num_threads));
-  team_ = std::make_unique<ThreadTeam>(num_threads > 0 ? num_threads : omp_get_max_threads());
-  // Make the copies in order, each on the thread that will step it, block after block: its
-  // memory then comes from that thread's malloc arena and never shares a cache line with a copy
-  // that another thread steps. Made by one thread, copies and their members would land in chunks
-  // that earlier copies' temporaries freed, next to copies of the other block, and two threads
-  // stepping their blocks in lockstep would contend for those shared lines at every step.
-  envs_.resize(size_t(n));
-  const int threads = team_->threads();
-  std::exception_ptr failure;
-  for (int t = 0; t < threads; ++t) {
-    // Block t's items are made by whichever thread is handed exactly that block (non-empty
-    // blocks are disjoint, so only one is).
-    const int b = ThreadTeam::block_begin(t, threads, n),
-              e = ThreadTeam::block_begin(t + 1, threads, n);
-    if (b == e) continue;
-    if (failure) break;
-    team_->run_ranges(n, [&, b, e](int begin, int end) {
-      if (begin != b || end != e) return;
-      try {
-        for (int i = begin; i < end; ++i) envs_[size_t(i)] = make_env();
-      } catch (...) {
-        failure = std::current_exception();
-      }
-    });
-  }
-  if (failure) std::rethrow_exception(failure);
-  // Check that the copies agree on their spaces.
+  envs_.reserve(size_t(n));
   for (int i = 0; i < n; ++i) {
+    envs_.push_back(make_env());
     if (!envs_[i]) throw std::invalid_argument("VectorEnv: the factory returned no env");
     if (envs_[i]->observation_space() != envs_[0]->observation_space() ||
         envs_[i]->action_space() != envs_[0]->action_space())
@@ -58,9 +36,10 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads) {
   rewards_.assign(n, 0.0);
   terminated_.assign(n, 0);
   truncated_.assign(n, 0);
+  running_return_.assign(n, 0.0);
   episode_return_.assign(n, 0.0);
+  running_length_.assign(n, 0);
   episode_length_.assign(n, 0);
-  slots_.assign(n, Slot{});
   errors_.assign(n, nullptr);
 }
 
@@ -74,7 +53,8 @@ void VectorEnv::reset(uint64_t seed) {
   std::fill(rewards_.begin(), rewards_.end(), 0.0);
   std::fill(terminated_.begin(), terminated_.end(), 0);
   std::fill(truncated_.begin(), truncated_.end(), 0);
-  std::fill(slots_.begin(), slots_.end(), Slot{});
+  std::fill(running_return_.begin(), running_return_.end(), 0.0);
+  std::fill(running_length_.begin(), running_length_.end(), 0);
   std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
   std::fill(episode_length_.begin(), episode_length_.end(), 0);
   started_ = true;
@@ -120,19 +100,24 @@ void VectorEnv::step(std::span<const float> actions) {
 
 template <typename ActionOf>
 void VectorEnv::step_all(ActionOf action_of) {
-  // Each block of copies steps into its slots, then publishes them. Block 0 steps its copies
-  // from the top down, the others bottom up, so that two threads' hardware prefetchers, running
-  // ahead of their streams, never run into the other block's rows and copies across the
-  // boundary they share and pull away lines that the other thread is writing.
+  using Clock = std::chrono::steady_clock;
   const int n = num_envs();
-  team_->run_ranges(n, [this, action_of](int begin, int end) {
-    if (begin == 0) {
-      for (int i = end - 1; i >= begin; --i) step_copy(i, action_of(i));
-    } else {
-      for (int i = begin; i < end; ++i) step_copy(i, action_of(i));
+  if (threads_ == 1) {
+    for (int i = 0; i < n; ++i) step_copy(i, action_of(i));
+  } else if (work_ < parallel_above_) {
+    const Clock::time_point start = Clock::now();
+    for (int i = 0; i < n; ++i) step_copy(i, action_of(i));
+    work_ = Clock::now() - start;
+  } else {
+#pragma omp parallel num_threads(threads_)
+    {
+      const int t = omp_get_thread_num(), team = omp_get_num_threads();
+      const Clock::time_point start = Clock::now();
+      for (int i = int(int64_t(t) * n / team), end = int(int64_t(t + 1) * n / team); i < end; ++i)
+        step_copy(i, action_of(i));
+      if (t == 0) work_ = (Clock::now() - start) * team;
     }
-    publish(begin, end);
-  });
+  }
 
   // An exception inside a copy's step is rethrown here, the lowest copy's first.
   for (int i = 0; i < n; ++i)
@@ -147,36 +132,24 @@ void VectorEnv::step_copy(int i, ActionView action) {
   // Copy i steps into its final_obs row, then resets into or copies to its obs row.
   const size_t o = size_t(obs_size_);
   const std::span<float> fin(final_obs_.data() + i * o, o), next(obs_.data() + i * o, o);
-  Slot& s = slots_[i];
   try {
     const StepResult r = envs_[i]->step(action, fin);
-    s.reward = r.reward;
-    s.terminated = r.terminated;
-    s.truncated = r.truncated;
-    s.running_return += r.reward;
-    s.running_length += 1;
+    rewards_[i] = r.reward;
+    terminated_[i] = r.terminated;
+    truncated_[i] = r.truncated;
+    running_return_[i] += r.reward;
+    running_length_[i] += 1;
     if (r.done()) {
-      s.episode_return = s.running_return;
-      s.episode_length = s.running_length;
-      s.running_return = 0.0;
-      s.running_length = 0;
+      episode_return_[i] = running_return_[i];
+      episode_length_[i] = running_length_[i];
+      running_return_[i] = 0.0;
+      running_length_[i] = 0;
       envs_[i]->reset(std::nullopt, next);
     } else {
       std::copy(fin.begin(), fin.end(), next.begin());
     }
   } catch (...) {
     errors_[i] = std::current_exception();
-  }
-}
-
-void VectorEnv::publish(int begin, int end) {
-  for (int i = begin; i < end; ++i) {
-    const Slot& s = slots_[i];
-    rewards_[i] = s.reward;
-    terminated_[i] = s.terminated;
-    truncated_[i] = s.truncated;
-    episode_return_[i] = s.episode_return;
-    episode_length_[i] = s.episode_length;
   }
 }
 
@@ -223,13 +196,10 @@ void VectorEnv::archive_fields(Archive& ar) {
   // checks).
   bool started = started_;
   std::vector<float> obs = obs_, final_obs = final_obs_;
-  std::vector<double> rewards = rewards_, episode_return = episode_return_, running_return(n);
+  std::vector<double> rewards = rewards_, episode_return = episode_return_,
+                      running_return = running_return_;
   std::vector<uint8_t> terminated = terminated_, truncated = truncated_;
-  std::vector<int> episode_length = episode_length_, running_length(n);
-  for (int i = 0; i < n; ++i) {
-    running_return[i] = slots_[i].running_return;
-    running_length[i] = slots_[i].running_length;
-  }
+  std::vector<int> episode_length = episode_length_, running_length = running_length_;
   ar("started", started)("obs", obs)("final_obs", final_obs)("rewards", rewards);
   ar("terminated", terminated)("truncated", truncated);
   ar("running_return", running_return)("episode_return", episode_return);
@@ -266,9 +236,8 @@ void VectorEnv::archive_fields(Archive& ar) {
   std::copy(truncated.begin(), truncated.end(), truncated_.begin());
   std::copy(episode_return.begin(), episode_return.end(), episode_return_.begin());
   std::copy(episode_length.begin(), episode_length.end(), episode_length_.begin());
-  for (int i = 0; i < n; ++i)
-    slots_[i] = Slot{rewards_[i],        running_return[i], episode_return_[i], running_length[i],
-                     episode_length_[i], terminated_[i],    truncated_[i]};
+  running_return_ = running_return;
+  running_length_ = running_length;
 }
 
 }  // namespace orthorl::envs

@@ -1,13 +1,17 @@
-// VectorEnv: N copies of one env, stepped in parallel on a ThreadTeam.
+// VectorEnv: N copies of one env, stepped together, in parallel when a step is heavy enough.
 //
 // N = number of copies, O = observation_space().numel() of one copy, A = action_space().numel().
 //
 // Seeding: reset(s) resets copy i with the seed Rng(s, Rng::kStreamEnv + i).next(), so every
 // copy owns its random stream; later resets of a copy continue its stream (reset without a seed).
-// Parallelism: the copies in contiguous blocks on a ThreadTeam (tensor/thread_team.hpp: OpenMP's
-// static schedule without its futex system calls, which can cost more than a step of all copies),
-// each copy writing only its own slots, so the results are the same bytes at any thread count.
-// Each copy is made (by the factory, in copy order) on the thread that steps it.
+// Parallelism: with num_threads T > 1, a step whose copies take at least `parallel_above` in all
+// (kParallelAbove unless given: MuJoCo-class envs) runs them in T contiguous blocks, block t =
+// [t N / T, (t + 1) N / T), in an OpenMP parallel region. Below it the copies step inline on the
+// caller: the fork and join, and waking a thread that slept through the learner's update, cost
+// more than half such a step saves on a 2-vCPU VM, and a spinning thread takes the core the
+// learner or another process needs. The work is estimated from the last step (block 0's time
+// times T when it ran in parallel). Each copy writes only its own slots, so which thread steps a
+// copy never changes a result: the bytes are the same at any thread count and on either path.
 // The thread count is fixed at construction; 0 takes OpenMP's default (OMP_NUM_THREADS).
 //
 // Autoreset mode: SAME_STEP (Gymnasium's AutoresetMode.SAME_STEP). When copy i ends on a step
@@ -28,6 +32,7 @@
 // A step allocates nothing on the heap (the copies' own step() and reset() aside).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -38,16 +43,18 @@
 #include <vector>
 
 #include "envs/env.hpp"
-#include "tensor/thread_team.hpp"
 
 namespace orthorl::envs {
 
 class VectorEnv {
  public:
   using Factory = std::function<EnvPtr()>;
+  static constexpr std::chrono::nanoseconds kParallelAbove = std::chrono::microseconds(100);
 
-  // n copies made by make_env, stepped on num_threads threads (0: OpenMP's default).
-  VectorEnv(int n, const Factory& make_env, int num_threads = 0);
+  // n copies made by make_env in order, stepped on num_threads threads (0: OpenMP's default)
+  // once a step's work reaches parallel_above (0: every step in parallel).
+  VectorEnv(int n, const Factory& make_env, int num_threads = 0,
+            std::chrono::nanoseconds parallel_above = kParallelAbove);
 
   int num_envs() const { return int(envs_.size()); }
   int obs_size() const { return obs_size_; }        // O
@@ -87,28 +94,16 @@ class VectorEnv {
   void archive_fields(Archive& ar);   // archive() without the roll-back
   template <typename Read>
   void all_or_nothing(const Read& read);  // read(); on a throw, roll back and rethrow
+  void step_copy(int i, ActionView action);  // copy i: its observation rows and results
   std::vector<EnvPtr> envs_;
-  int obs_size_, action_size_;
-  std::unique_ptr<ThreadTeam> team_;
+  int obs_size_, action_size_, threads_;
+  std::chrono::nanoseconds parallel_above_, work_{0};  // work_: the last step's, all copies
   bool started_ = false;
   std::vector<float> obs_, final_obs_;
   std::vector<double> rewards_;
   std::vector<uint8_t> terminated_, truncated_;
-  std::vector<double> episode_return_;
-  std::vector<int> episode_length_;
-
-  // What a step writes of copy i, on a cache line of its own. Copies next to each other in the
-  // public arrays above share a line (all 64 flags of terminated_ share one), and two threads
-  // writing one line copy by copy pass it back and forth at every write; so a block of copies
-  // steps into its slots and then writes its part of the public arrays in one go.
-  struct alignas(64) Slot {
-    double reward = 0, running_return = 0, episode_return = 0;
-    int running_length = 0, episode_length = 0;
-    uint8_t terminated = 0, truncated = 0;
-  };
-  std::vector<Slot> slots_;
-  void step_copy(int i, ActionView action);  // copy i into its slot and observation rows
-  void publish(int begin, int end);         // slots_[begin, end) into the public arrays
+  std::vector<double> running_return_, episode_return_;  // running: the episode under way
+  std::vector<int> running_length_, episode_length_;
   std::vector<std::exception_ptr> errors_;  // a copy's exception, rethrown after the loop
 };
 

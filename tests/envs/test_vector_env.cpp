@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -45,6 +46,23 @@ std::atomic<long> g_allocations{0};
 namespace {
 EnvPtr make_cartpole() { return std::make_unique<CartPole>(); }
 EnvPtr make_pendulum() { return std::make_unique<Pendulum>(); }
+// Vector envs built with this step every copy in parallel, whatever a step costs.
+constexpr std::chrono::nanoseconds kAlways{0};
+
+// A CountdownEnv that remembers the thread of its last step and takes at least `delay` a step.
+class TimedCountdown : public CountdownEnv {
+ public:
+  explicit TimedCountdown(std::chrono::microseconds delay) : delay_(delay) {}
+  orthorl::envs::StepResult step(orthorl::envs::ActionView a, std::span<float> obs) override {
+    stepped_on = std::this_thread::get_id();
+    if (delay_.count() > 0) std::this_thread::sleep_for(delay_);
+    return CountdownEnv::step(a, obs);
+  }
+  std::thread::id stepped_on;
+
+ private:
+  std::chrono::microseconds delay_;
+};
 
 // Every output of one step, as bytes.
 std::vector<unsigned char> outputs(const VectorEnv& v) {
@@ -182,10 +200,13 @@ TEST_CASE("a truncated copy keeps its final observation for bootstrapping (CartP
 }
 
 TEST_CASE("vector env results are the same bytes on one, two and three threads") {
-  VectorEnv one(16, make_cartpole, 1), two(16, make_cartpole, 2), three(16, make_cartpole, 3);
+  // two_inline: two threads at the default threshold, so every CartPole step runs inline.
+  VectorEnv one(16, make_cartpole, 1), two(16, make_cartpole, 2, kAlways),
+      three(16, make_cartpole, 3, kAlways), two_inline(16, make_cartpole, 2);
   one.reset(5);
   two.reset(5);
   three.reset(5);
+  two_inline.reset(5);
   Rng actions(5, Rng::kStreamAgent);
   std::vector<int> a(16);
   int episodes = 0;
@@ -194,15 +215,50 @@ TEST_CASE("vector env results are the same bytes on one, two and three threads")
     one.step(a);
     two.step(a);
     three.step(a);
+    two_inline.step(a);
     REQUIRE(outputs(one) == outputs(two));
     REQUIRE(outputs(one) == outputs(three));
+    REQUIRE(outputs(one) == outputs(two_inline));
     for (int i = 0; i < 16; ++i) episodes += one.done(i);
   }
   CHECK(episodes > 100);
 }
 
+TEST_CASE("vector env steps inline while a step is light and in parallel once it is heavy") {
+  // Copies 0 and 1 are block 0 (the caller's), copies 2 and 3 block 1.
+  const auto stepped_on = [](VectorEnv& v, int i) {
+    return static_cast<TimedCountdown&>(v.env(i)).stepped_on;
+  };
+  const auto make = [](std::chrono::microseconds delay) {
+    return [delay]() -> EnvPtr { return std::make_unique<TimedCountdown>(delay); };
+  };
+  const std::vector<int> a(4, 0);
+  const std::thread::id here = std::this_thread::get_id();
+  // Light copies stay on the caller, step after step.
+  VectorEnv light(4, make(std::chrono::microseconds(0)), 2);
+  light.reset(0);
+  for (int t = 0; t < 20; ++t) light.step(a);
+  for (int i = 0; i < 4; ++i) CHECK(stepped_on(light, i) == here);
+  // Heavy copies (4 x 50 us > kParallelAbove): the first step runs inline and measures, the next
+  // ones run block 1 on the other thread.
+  VectorEnv heavy(4, make(std::chrono::microseconds(50)), 2);
+  heavy.reset(0);
+  heavy.step(a);
+  CHECK(stepped_on(heavy, 3) == here);
+  heavy.step(a);
+  CHECK(stepped_on(heavy, 0) == here);
+  CHECK(stepped_on(heavy, 1) == here);
+  CHECK(stepped_on(heavy, 2) != here);
+  CHECK(stepped_on(heavy, 3) != here);
+  // One thread: always the caller.
+  VectorEnv one(4, make(std::chrono::microseconds(50)), 1);
+  one.reset(0);
+  for (int t = 0; t < 3; ++t) one.step(a);
+  for (int i = 0; i < 4; ++i) CHECK(stepped_on(one, i) == here);
+}
+
 TEST_CASE("a vector env step allocates nothing on the heap") {
-  VectorEnv v(8, make_cartpole, 2);
+  VectorEnv v(8, make_cartpole, 2, kAlways);
   v.reset(3);
   std::vector<int> a(8, 1);
   for (int t = 0; t < 50; ++t) v.step(a);
@@ -215,7 +271,7 @@ TEST_CASE("a vector env step allocates nothing on the heap") {
 }
 
 TEST_CASE("vector env refuses bad actions before stepping and rethrows a copy's error") {
-  VectorEnv v(3, make_cartpole, 2);
+  VectorEnv v(3, make_cartpole, 2, kAlways);
   std::vector<int> a = {0, 1, 0};
   CHECK_THROWS_AS(v.step(a), std::logic_error);
   v.reset(0);
@@ -233,44 +289,28 @@ TEST_CASE("vector env refuses bad actions before stepping and rethrows a copy's 
   CHECK_THROWS_AS(VectorEnv(0, make_cartpole), std::invalid_argument);
 }
 
-TEST_CASE("vector env makes its copies in order, each on the thread that steps it") {
-  // The factory remembers each env it made and the thread that made it.
+TEST_CASE("vector env makes its copies in order and stops at a factory's first failure") {
   std::vector<const orthorl::envs::Env*> made;
-  std::vector<std::thread::id> maker;
   const auto factory = [&]() -> EnvPtr {
     EnvPtr e = make_cartpole();
     made.push_back(e.get());
-    maker.push_back(std::this_thread::get_id());
     return e;
   };
   VectorEnv v(5, factory, 2);
   REQUIRE(made.size() == 5);
   for (int i = 0; i < 5; ++i) CHECK(&v.env(i) == made[size_t(i)]);
-  // Block 0 (copies 0 and 1) is the caller's, block 1 (copies 2 to 4) the team thread's.
-  for (int i = 0; i < 5; ++i) CHECK((maker[size_t(i)] == std::this_thread::get_id()) == (i < 2));
-  CHECK(maker[2] == maker[4]);
-  // With more threads than copies some blocks are empty; every copy is still made once.
-  for (int copies : {1, 2}) {
-    made.clear();
-    maker.clear();
-    VectorEnv few(copies, factory, 3);
-    REQUIRE(made.size() == size_t(copies));
-    for (int i = 0; i < copies; ++i) CHECK(&few.env(i) == made[size_t(i)]);
-  }
-  // A factory that throws on the team thread throws out of the constructor, and is not called
-  // again after that.
   int calls = 0;
   const auto failing = [&calls]() -> EnvPtr {
     if (++calls == 2) throw std::runtime_error("factory failed on copy 1");
     return make_cartpole();
   };
-  // (Copy 1 opens block 1 of [0, 1), [1, 3), [3, 5); block 2 is never started.)
   CHECK_THROWS_WITH_AS(VectorEnv(5, failing, 3), "factory failed on copy 1", std::runtime_error);
   CHECK(calls == 2);
 }
 
 TEST_CASE("vector env Box actions: copy i steps with row i, the same bytes at 1, 2 and 3 threads") {
-  VectorEnv one(7, make_pendulum, 1), two(7, make_pendulum, 2), three(7, make_pendulum, 3);
+  VectorEnv one(7, make_pendulum, 1), two(7, make_pendulum, 2, kAlways),
+      three(7, make_pendulum, 3, kAlways);
   REQUIRE(one.action_size() == 1);
   one.reset(5);
   two.reset(5);
