@@ -15,7 +15,8 @@ namespace orthorl::envs {
 VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads,
                      std::chrono::nanoseconds parallel_above)
     : threads_(num_threads > 0 ? num_threads : omp_get_max_threads()),
-      parallel_above_(parallel_above) {
+      parallel_above_(parallel_above),
+      heavy_steps_(parallel_above.count() == 0 ? kHeavyStepsToSplit : 0) {
   if (n <= 0) throw std::invalid_argument("VectorEnv: n must be >= 1, got " + std::to_string(n));
   if (num_threads < 0)
     throw std::invalid_argument("VectorEnv: num_threads must be >= 0 (0 = OpenMP's default), got " +
@@ -104,10 +105,10 @@ void VectorEnv::step_all(ActionOf action_of) {
   const int n = num_envs();
   if (threads_ == 1) {
     for (int i = 0; i < n; ++i) step_copy(i, action_of(i));
-  } else if (work_ < parallel_above_) {
+  } else if (heavy_steps_ < kHeavyStepsToSplit) {
     const Clock::time_point start = Clock::now();
     for (int i = 0; i < n; ++i) step_copy(i, action_of(i));
-    work_ = Clock::now() - start;
+    heavy_steps_ = Clock::now() - start >= parallel_above_ ? heavy_steps_ + 1 : 0;
   } else {
 #pragma omp parallel num_threads(threads_)
     {
@@ -115,7 +116,7 @@ void VectorEnv::step_all(ActionOf action_of) {
       const Clock::time_point start = Clock::now();
       for (int i = int(int64_t(t) * n / team), end = int(int64_t(t + 1) * n / team); i < end; ++i)
         step_copy(i, action_of(i));
-      if (t == 0) work_ = (Clock::now() - start) * team;
+      if (t == 0 && (Clock::now() - start) * team < parallel_above_) heavy_steps_ = 0;
     }
   }
 

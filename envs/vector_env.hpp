@@ -4,13 +4,14 @@
 //
 // Seeding: reset(s) resets copy i with the seed Rng(s, Rng::kStreamEnv + i).next(), so every
 // copy owns its random stream; later resets of a copy continue its stream (reset without a seed).
-// Parallelism: with num_threads T > 1, a step whose copies take at least `parallel_above` in all
-// (kParallelAbove unless given: MuJoCo-class envs) runs them in T contiguous blocks, block t =
-// [t N / T, (t + 1) N / T), in an OpenMP parallel region. Below it the copies step inline on the
-// caller: the fork and join, and waking a thread that slept through the learner's update, cost
-// more than half such a step saves on a 2-vCPU VM, and a spinning thread takes the core the
-// learner or another process needs. The work is estimated from the last step (block 0's time
-// times T when it ran in parallel). Each copy writes only its own slots, so which thread steps a
+// Parallelism: with num_threads T > 1, once the copies of 8 steps in a row took at least
+// `parallel_above` each (kParallelAbove unless given: MuJoCo-class envs), steps run them in T
+// contiguous blocks, block t = [t N / T, (t + 1) N / T), in an OpenMP parallel region, until one
+// step's work (block 0's time times T) falls below it. Lighter steps run inline on the caller:
+// the fork and join, and waking a thread that slept through the learner's update, cost more than
+// half such a step saves on a 2-vCPU VM, and a spinning thread takes the core the learner or
+// another process needs. Eight steps in a row keep one step stretched by preemption on a busy
+// machine from starting the team. Each copy writes only its own slots, so which thread steps a
 // copy never changes a result: the bytes are the same at any thread count and on either path.
 // The thread count is fixed at construction; 0 takes OpenMP's default (OMP_NUM_THREADS).
 //
@@ -50,6 +51,7 @@ class VectorEnv {
  public:
   using Factory = std::function<EnvPtr()>;
   static constexpr std::chrono::nanoseconds kParallelAbove = std::chrono::microseconds(100);
+  static constexpr int kHeavyStepsToSplit = 8;
 
   // n copies made by make_env in order, stepped on num_threads threads (0: OpenMP's default)
   // once a step's work reaches parallel_above (0: every step in parallel).
@@ -97,7 +99,8 @@ class VectorEnv {
   void step_copy(int i, ActionView action);  // copy i: its observation rows and results
   std::vector<EnvPtr> envs_;
   int obs_size_, action_size_, threads_;
-  std::chrono::nanoseconds parallel_above_, work_{0};  // work_: the last step's, all copies
+  std::chrono::nanoseconds parallel_above_;
+  int heavy_steps_;  // steps in a row whose copies took parallel_above_ or more
   bool started_ = false;
   std::vector<float> obs_, final_obs_;
   std::vector<double> rewards_;

@@ -239,12 +239,14 @@ TEST_CASE("vector env steps inline while a step is light and in parallel once it
   light.reset(0);
   for (int t = 0; t < 20; ++t) light.step(a);
   for (int i = 0; i < 4; ++i) CHECK(stepped_on(light, i) == here);
-  // Heavy copies (4 x 50 us > kParallelAbove): the first step runs inline and measures, the next
-  // ones run block 1 on the other thread.
+  // Heavy copies (4 x 50 us > kParallelAbove): the first kHeavyStepsToSplit steps run inline and
+  // measure, the next ones run block 1 on the other thread.
   VectorEnv heavy(4, make(std::chrono::microseconds(50)), 2);
   heavy.reset(0);
-  heavy.step(a);
-  CHECK(stepped_on(heavy, 3) == here);
+  for (int t = 0; t < VectorEnv::kHeavyStepsToSplit; ++t) {
+    heavy.step(a);
+    CHECK(stepped_on(heavy, 3) == here);
+  }
   heavy.step(a);
   CHECK(stepped_on(heavy, 0) == here);
   CHECK(stepped_on(heavy, 1) == here);
