@@ -39,12 +39,13 @@ if(ORTHORL_NATIVE)
 endif()
 target_link_libraries(orthorl_options INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-# Build facts every output records (compiler, flags, commit).
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE ORTHORL_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ORTHORL_GIT_COMMIT)
-  set(ORTHORL_GIT_COMMIT unknown)
-endif()
+# The commit every output records, looked up at every build, not only when CMake configures
+# (cmake/git_commit.cmake); the other build facts are in rl/CMakeLists.txt.
+set(ORTHORL_GIT_COMMIT_HEADER ${CMAKE_BINARY_DIR}/generated/git_commit.hpp)
+add_custom_target(orthorl_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${ORTHORL_GIT_COMMIT_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${ORTHORL_GIT_COMMIT_HEADER} VERBATIM)
 
 add_subdirectory(tensor)
 add_subdirectory(autograd)

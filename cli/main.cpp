@@ -5,11 +5,14 @@
 #include <exception>
 
 #include "cli/commands.hpp"
+#include "rl/core/build_info.hpp"
 #include "tensor/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"orthorl: deep RL with low-dimensional orthogonal bottlenecks"};
   app.footer("Exit status: 0 done, 1 failed, 2 bad input, 3 stopped by a signal (resumable).");
+  app.set_version_flag("--version", [] { return orthorl::rl::version_text(); },
+                       "Print the version, git commit, GEMM backend, compiler and build type");
   app.require_subcommand(1);
   orthorl::cli::add_env_command(app);
   orthorl::cli::add_theory_command(app);
@@ -23,6 +26,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    std::printf("%s", e.what());
+    return 0;
   } catch (const CLI::RuntimeError& e) {  // (a ParseError subclass: caught first)
     // A subcommand that already reported its outcome and chose the exit status.
     return e.get_exit_code();

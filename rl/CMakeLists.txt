@@ -8,6 +8,9 @@ add_library(orthorl_rl
   experiments/presets.cpp experiments/report.cpp experiments/statistics.cpp experiments/sweep.cpp)
 add_library(orthorl::rl ALIAS orthorl_rl)
 target_link_libraries(orthorl_rl PUBLIC orthorl::nn orthorl::envs nlohmann_json::nlohmann_json)
-# What built this binary, recorded in every config.json (rl/core/build_info.cpp).
+# What built this binary, recorded in every config.json and printed by --version
+# (rl/core/build_info.cpp); the commit comes from a header that every build refreshes.
+add_dependencies(orthorl_rl orthorl_git_commit)
+target_include_directories(orthorl_rl PRIVATE ${CMAKE_BINARY_DIR}/generated)
 set_source_files_properties(core/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
-  "ORTHORL_BUILD_GIT_COMMIT=\"${ORTHORL_GIT_COMMIT}\";ORTHORL_BUILD_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";ORTHORL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";ORTHORL_BUILD_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}\"")
+  "ORTHORL_VERSION=\"${PROJECT_VERSION}\";ORTHORL_BUILD_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";ORTHORL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";ORTHORL_BUILD_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}\"")

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "git_commit.hpp"  // generated at every build (cmake/git_commit.cmake)
 #include "tensor/gemm.hpp"
 
 namespace orthorl::rl {
@@ -25,6 +26,7 @@ nlohmann::json build_info() {
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);
   return {
+      {"version", ORTHORL_VERSION},
       {"git_commit", ORTHORL_BUILD_GIT_COMMIT},
       {"compiler", ORTHORL_BUILD_COMPILER},
       {"build_type", ORTHORL_BUILD_TYPE},
@@ -41,6 +43,17 @@ nlohmann::json build_info() {
       {"hostname", host},
       {"cpu", cpu_model()},
   };
+}
+
+std::string version_text() {
+  const nlohmann::json b = build_info();
+  auto line = [&](const char* label, const char* key) {
+    const nlohmann::json& v = b.at(key);
+    return std::string(label) + ": " + (v.is_string() ? v.get<std::string>() : v.dump()) + "\n";
+  };
+  return "orthorl " + b.at("version").get<std::string>() + "\n" + line("git commit", "git_commit") +
+         line("GEMM", "gemm") + line("compiler", "compiler") + line("build type", "build_type") +
+         line("-march=native", "march_native") + line("Eigen", "eigen");
 }
 
 }  // namespace orthorl::rl

@@ -1,0 +1,45 @@
+// `orthorl --version` through the real binary: the version and the build facts a bug report
+// needs, the commit being the one the binary was built from.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <regex>
+
+#include "binary.hpp"
+#include "tensor/gemm.hpp"
+
+using orthorl::testing::run_binary;
+using orthorl::testing::scratch_dir;
+
+namespace {
+
+// `git rev-parse --short=12 HEAD` of the source tree, or empty outside git.
+std::string source_commit() {
+  const std::string cmd =
+      "git -C '" + std::string(ORTHORL_TEST_DATA) + "/../..' rev-parse --short=12 HEAD 2>/dev/null";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return "";
+  char buf[64] = {0};
+  const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+  ::pclose(p);
+  std::string s = got ? buf : "";
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("--version prints the version, commit, GEMM backend, compiler and build type") {
+  const std::string scratch = scratch_dir("version");
+  const auto r = run_binary({"--version"}, scratch);
+  CHECK(r.code == 0);
+  CHECK(r.err.empty());
+  CHECK(std::regex_search(r.out, std::regex("^orthorl [0-9]+\\.[0-9]+\\.[0-9]+\n")));
+  std::smatch m;
+  REQUIRE(std::regex_search(r.out, m, std::regex("\ngit commit: ([0-9a-f]{12}(-dirty)?|unknown)\n")));
+  const std::string head = source_commit();
+  if (!head.empty()) CHECK(m[1].str().substr(0, 12) == head);
+  CHECK(r.out.find("\nGEMM: " + std::string(orthorl::gemm_backend()) + "\n") != std::string::npos);
+  CHECK(std::regex_search(r.out, std::regex("\ncompiler: [A-Za-z]+ [0-9.]+\n")));
+  CHECK(std::regex_search(r.out, std::regex("\nbuild type: (Release|Debug|RelWithDebInfo|\\w+)\n")));
+}
