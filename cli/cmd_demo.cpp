@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "cli/commands.hpp"
+#include "rl/experiments/report.hpp"
 #include "rl/experiments/sweep.hpp"
 
 namespace orthorl::cli {
@@ -38,6 +39,9 @@ void add_demo_command(CLI::App& app) {
                 r.finished, r.failed.size());
     if (!r.failed.empty() || r.interrupted) throw CLI::RuntimeError(1);
     report_sweep(*out, 50000, true);
+    // Why its k_min may not be the README's.
+    const std::string note = rl::few_seeds_note(*seeds);
+    if (!note.empty()) std::printf("\n%s\n", note.c_str());
   });
 }
 

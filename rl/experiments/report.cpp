@@ -252,12 +252,14 @@ json k_json(const std::string& projection, int k) {
 
 // k_min of one env from its table rows.
 EnvKMin env_k_min(const std::string& env, const std::vector<ReportRow>& table) {
-  EnvKMin out{env, std::nullopt, std::nullopt, ""};
+  EnvKMin out{env, std::nullopt, std::nullopt, "", 0};
   std::vector<KScore> fixed;
   for (const ReportRow& r : table) {
-    if (r.env != env) continue;
+    if (r.env != env || (r.projection != "none" && r.projection != "fixed")) continue;
     if (r.projection == "none") out.baseline = r.iqm;
     if (r.projection == "fixed") fixed.push_back({r.k, r.iqm});
+    const int n = int(r.seeds.size());
+    out.fewest_seeds = out.fewest_seeds == 0 ? n : std::min(out.fewest_seeds, n);
   }
   if (!out.baseline) {
     out.note = "no baseline (none) runs";
@@ -310,12 +312,45 @@ std::string number(double v) {
   return buf;
 }
 
+std::string confidence_text(const EnvKMin& m) {
+  const std::string seeds =
+      std::to_string(m.fewest_seeds) + (m.fewest_seeds == 1 ? " seed" : " seeds");
+  return "its cells have as few as " + seeds + ", fewer than the paper's protocol of " +
+         std::to_string(kProtocolSeeds);
+}
+
 std::string k_text(const ReportRow& r) {
   return r.projection == "none" ? "-" : std::to_string(r.k);
 }
 
 std::string k_min_text(const EnvKMin& m) {
-  return m.k_min ? std::to_string(*m.k_min) : "none (" + m.note + ")";
+  std::string s = m.k_min ? std::to_string(*m.k_min) : "none (" + m.note + ")";
+  if (m.fewest_seeds > 0 && m.low_confidence())
+    s += " (low confidence: " + confidence_text(m) + ")";
+  return s;
+}
+
+// The caveats of the table, each once, with the cells it applies to (or "every cell").
+std::vector<std::string> caveat_lines(const Report& report) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> caveats;  // caveat -> cells
+  for (const ReportRow& r : report.table) {
+    if (r.caveat.empty()) continue;
+    auto it = std::find_if(caveats.begin(), caveats.end(),
+                           [&](const auto& c) { return c.first == r.caveat; });
+    if (it == caveats.end()) it = caveats.insert(caveats.end(), {r.caveat, {}});
+    it->second.push_back(r.env + "/" + r.variant);
+  }
+  std::vector<std::string> lines;
+  for (const auto& [caveat, cells] : caveats) {
+    std::string where;
+    if (cells.size() == report.table.size()) {
+      where = "every cell";
+    } else {
+      for (const std::string& c : cells) where += (where.empty() ? "" : ", ") + c;
+    }
+    lines.push_back(where + ": " + caveat);
+  }
+  return lines;
 }
 
 }  // namespace
@@ -330,7 +365,7 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options) 
   // The table: final scores, IQM and interval per (env, variant).
   json table = json::array();
   for (const auto& [key, g] : groups) {
-    ReportRow row{g.env, g.variant, g.projection, g.k, {}, {}, {}};
+    ReportRow row{g.env, g.variant, g.projection, g.k, {}, {}, {}, ""};
     Scores s(Eigen::Index(g.runs.size()), 1);
     for (size_t r = 0; r < g.runs.size(); ++r) {
       row.seeds.push_back(g.runs[r].seed);
@@ -338,6 +373,7 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options) 
       s(Eigen::Index(r), 0) = g.runs[r].final_return;
     }
     row.iqm = stratified_bootstrap(s, Aggregate::kIqm, options.bootstrap);
+    row.caveat = few_runs_caveat(int(g.runs.size()), options.bootstrap.confidence);
     table.push_back({{"env", row.env},
                      {"variant", row.variant},
                      {"projection", row.projection},
@@ -347,7 +383,8 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options) 
                      {"final_scores", row.scores},
                      {"iqm", row.iqm.point},
                      {"ci_low", row.iqm.low},
-                     {"ci_high", row.iqm.high}});
+                     {"ci_high", row.iqm.high},
+                     {"caveat", row.caveat}});
     report.table.push_back(std::move(row));
   }
 
@@ -368,7 +405,10 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options) 
         {"baseline", m.baseline ? interval_json(*m.baseline) : json(nullptr)},
         {"threshold", m.baseline ? json(recovery_threshold(m.baseline->point)) : json(nullptr)},
         {"candidates", candidates},
-        {"note", m.note}};
+        {"note", m.note},
+        {"fewest_seeds", m.fewest_seeds},
+        {"low_confidence", m.fewest_seeds > 0 && m.low_confidence()},
+        {"confidence_note", m.fewest_seeds > 0 && m.low_confidence() ? confidence_text(m) : ""}};
     report.k_min.push_back(std::move(m));
   }
 
@@ -427,6 +467,7 @@ std::string format_report(const Report& report) {
                   number(r.iqm.high).c_str());
     out += line;
   }
+  for (const std::string& c : caveat_lines(report)) out += "caveat, " + c + "\n";
   out += "\n";
   for (const EnvKMin& m : report.k_min) out += "k_min " + m.env + ": " + k_min_text(m) + "\n";
   out += std::to_string(report.finished_runs) + " runs finished, " +
@@ -443,10 +484,21 @@ std::string format_report_markdown(const Report& report) {
            std::to_string(r.seeds.size()) + " | " + number(r.iqm.point) + " | " +
            number(r.iqm.low) + " | " + number(r.iqm.high) + " |\n";
   out += "\n";
+  for (const std::string& c : caveat_lines(report)) out += "Caveat, " + c + ".\n\n";
   for (const EnvKMin& m : report.k_min) out += "- k_min " + m.env + ": " + k_min_text(m) + "\n";
   out += "\n" + std::to_string(report.finished_runs) + " runs finished, " +
          std::to_string(report.unfinished.size()) + " unfinished.\n";
   return out;
+}
+
+std::string few_seeds_note(int seeds) {
+  if (seeds >= kProtocolSeeds) return "";
+  return "This sweep ran " + std::to_string(seeds) + (seeds == 1 ? " seed" : " seeds") +
+         " per k; the README's headline k_min comes from " + std::to_string(kProtocolSeeds) +
+         ", the paper's protocol. " + few_runs_caveat(seeds, kDefaultConfidence) +
+         ". k_min compares each k's interval with the baseline's, so one seed that learns late "
+         "can move k_min either way: rerun with more seeds (--seeds " +
+         std::to_string(kProtocolSeeds) + ") for the paper's figure.";
 }
 
 }  // namespace orthorl::rl

@@ -11,6 +11,9 @@
 //     column; a point where some seed has no finite value is left out, null in the JSON).
 // Per env, k_min over the "fixed-k<k>" variants against that env's "none" baseline
 // (rl/statistics.hpp states the rule, with its handling of negative returns).
+// Caveats: a cell with too few seeds for its IQM or interval to mean what its name says gets a
+// caveat (few_runs_caveat), and a k_min whose cells have fewer seeds than the paper's protocol
+// (kProtocolSeeds) is flagged low-confidence, in every output.
 //
 // Files written into the sweep directory, each atomically:
 //   report.json          everything above, for tools/plot_report.py
@@ -51,6 +54,8 @@ struct ReportRow {
   std::vector<int> seeds;      // finished seeds, ascending
   std::vector<double> scores;  // their final_eval_return, in the same order
   Interval iqm;                // IQM over seeds with its interval
+  std::string caveat;          // what the IQM and interval are not with so few seeds, or empty
+                               // (few_runs_caveat)
 };
 
 // The recovery threshold of one env.
@@ -59,6 +64,9 @@ struct EnvKMin {
   std::optional<Interval> baseline;  // the "none" row's IQM, if the sweep has one
   std::optional<int> k_min;          // smallest recovering fixed k, if any
   std::string note;                  // why there is no k_min, or empty
+  int fewest_seeds = 0;              // fewest seeds of the cells k_min compares
+  // Below the paper's protocol (kProtocolSeeds per cell), k_min is low-confidence.
+  bool low_confidence() const { return fewest_seeds < kProtocolSeeds; }
 };
 
 struct Report {
@@ -77,5 +85,9 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options =
 std::string format_report(const Report& report);
 // The same as Markdown.
 std::string format_report_markdown(const Report& report);
+
+// Why a sweep of `seeds` seeds per cell can find another k_min than a sweep that follows the
+// paper's protocol (the README's headline); empty from kProtocolSeeds seeds on.
+std::string few_seeds_note(int seeds);
 
 }  // namespace orthorl::rl

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <string>
 
@@ -262,6 +263,28 @@ bool recovers(const Interval& baseline, const Interval& candidate) {
   const bool close_enough = candidate.point >= recovery_threshold(baseline.point);
   const bool overlaps = candidate.low <= baseline.high && baseline.low <= candidate.high;
   return close_enough && overlaps;
+}
+
+std::string few_runs_caveat(int runs, double confidence) {
+  const std::string n = std::to_string(runs) + (runs == 1 ? " seed" : " seeds");
+  if (runs == 1) return n + ": the IQM is that seed's score, and its interval a single point";
+  const bool mean = runs < 4;
+  // P(at least runs - trim of the runs draws pick one given run): the binomial tail.
+  const int trim = runs / 4;
+  const double p = 1.0 / runs;
+  double tail = 0;
+  for (int j = runs - trim; j <= runs; ++j)
+    tail += std::exp(std::lgamma(runs + 1.0) - std::lgamma(j + 1.0) - std::lgamma(runs - j + 1.0)) *
+            std::pow(p, j) * std::pow(1 - p, runs - j);
+  const bool range = tail > (1 - confidence) / 2;
+  char ci[48];
+  std::snprintf(ci, sizeof ci, "the %g%% CI", 100 * confidence);
+  if (mean && range)
+    return n + ": the IQM trims nothing (it is the mean), and " + ci +
+           " is the min-max of the scores";
+  if (mean) return n + ": the IQM trims nothing (it is the mean)";
+  if (range) return n + ": " + ci + " is the min-max of the scores";
+  return "";
 }
 
 std::optional<int> k_min(const Interval& baseline, std::span<const KScore> candidates) {

@@ -45,6 +45,9 @@ inline constexpr double kDefaultConfidence = 0.95;
 inline constexpr uint64_t kStreamBootstrap = 900'000;
 // The recovery rule's margin: 5% of the baseline's magnitude.
 inline constexpr double kRecoveryMargin = 0.05;
+// The paper's protocol: 10 seeds per configuration (its Section 5); a k_min from fewer is
+// low-confidence.
+inline constexpr int kProtocolSeeds = 10;
 
 // A point estimate with its interval.
 struct Interval {
@@ -98,6 +101,13 @@ std::vector<Interval> stratified_bootstrap_curve(std::span<const Scores> points,
 double recovery_threshold(double baseline_iqm);
 // Whether a candidate recovers the baseline (both rules above).
 bool recovers(const Interval& baseline, const Interval& candidate);
+
+// What an IQM with its interval over `runs` runs of one task is not, when it is not what its
+// name says; empty when both mean what they say. With runs < 4 the IQM trims floor(runs / 4) = 0
+// values and is the mean. The interval is the range (min to max) of the scores when a replicate
+// whose IQM is the smallest score (at least runs - floor(runs / 4) of its draws are that run) is
+// more likely than a tail of the interval, (1 - confidence) / 2: at 95%, for 4 runs and fewer.
+std::string few_runs_caveat(int runs, double confidence);
 
 // One bottleneck dimension's final IQM with its interval.
 struct KScore {

@@ -246,3 +246,50 @@ TEST_CASE("report refuses a malformed summary or a run filed under the wrong var
   fs::rename(moved.path / "CartPole-v1" / "fixed-k2", moved.path / "CartPole-v1" / "fixed-k3");
   CHECK_THROWS_AS(write_report(moved.str(), fast_options()), std::invalid_argument);
 }
+
+TEST_CASE("a report says which cells have too few seeds and flags a k_min below the protocol") {
+  TempDir dir("caveats");
+  write_text(dir.str() + "/sweep.json", "{}\n");
+  // 3 seeds of the baseline and k = 2, 10 of k = 4: k_min is 2, from 3-seed cells.
+  for (int s = 0; s < 3; ++s) {
+    write_run(dir.str(), "CartPole-v1", "none", s, 490.0 + s);
+    write_run(dir.str(), "CartPole-v1", "fixed-k2", s, 488.0 + 2 * s);
+  }
+  for (int s = 0; s < 10; ++s) write_run(dir.str(), "CartPole-v1", "fixed-k4", s, 480.0 + s);
+  const Report r = write_report(dir.str(), fast_options());
+  CHECK(row(r, "CartPole-v1", "none").caveat == few_runs_caveat(3, 0.95));
+  CHECK(row(r, "CartPole-v1", "fixed-k4").caveat.empty());
+  REQUIRE(r.k_min.size() == 1);
+  CHECK(r.k_min[0].k_min == 2);
+  CHECK(r.k_min[0].fewest_seeds == 3);
+  CHECK(r.k_min[0].low_confidence());
+  const std::string text = format_report(r);
+  CHECK(text.find("caveat, CartPole-v1/none, CartPole-v1/fixed-k2: 3 seeds: the IQM trims "
+                  "nothing (it is the mean), and the 95% CI is the min-max of the scores") !=
+        std::string::npos);
+  CHECK(text.find("k_min CartPole-v1: 2 (low confidence: its cells have as few as 3 seeds, fewer "
+                  "than the paper's protocol of 10)") != std::string::npos);
+  const json rep = json::parse(read_file(dir.str() + "/report.json"));
+  CHECK(rep["k_min"]["CartPole-v1"]["low_confidence"] == true);
+  CHECK(rep["table"][0]["caveat"] == few_runs_caveat(3, 0.95));
+  CHECK(read_file(dir.str() + "/report.md").find("low confidence") != std::string::npos);
+}
+
+TEST_CASE("a sweep at the paper's protocol has no caveat and a k_min at full confidence") {
+  TempDir dir("protocol");
+  write_text(dir.str() + "/sweep.json", "{}\n");
+  for (int s = 0; s < 10; ++s) {
+    write_run(dir.str(), "CartPole-v1", "none", s, 490.0 + s);
+    write_run(dir.str(), "CartPole-v1", "fixed-k2", s, 489.0 + s);
+  }
+  const Report r = write_report(dir.str(), fast_options());
+  CHECK_FALSE(r.k_min[0].low_confidence());
+  const std::string text = format_report(r);
+  CHECK(text.find("caveat") == std::string::npos);
+  CHECK(text.find("low confidence") == std::string::npos);
+  CHECK(few_seeds_note(10).empty());
+  // The demo's 3 seeds: why its k_min can differ from the README's 10-seed headline.
+  const std::string note = few_seeds_note(3);
+  CHECK(note.find("3 seeds per k; the README's headline k_min comes from 10") != std::string::npos);
+  CHECK(note.find("the 95% CI is the min-max") != std::string::npos);
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <vector>
 
@@ -208,4 +209,45 @@ TEST_CASE("bad statistics input is refused with the bad value named") {
   CHECK_THROWS_AS(stratified_bootstrap(kX, Aggregate::kIqm, o), std::invalid_argument);
   CHECK_THROWS_AS(trim_mean(std::vector<double>{1, 2}, 0.5), std::invalid_argument);
   CHECK_THROWS_AS(probability_of_improvement(kX, matrix(1, 1, {1})), std::invalid_argument);
+}
+
+TEST_CASE("few seeds: the caveat says what the IQM and its interval become, as bootstrap does") {
+  // Distinct scores 100, 137, 248, ...
+  auto scores = [](int n) {
+    std::vector<double> v;
+    for (int i = 0; i < n; ++i) v.push_back(100.0 + 37.0 * i * i);
+    return v;
+  };
+  // 2 and 3 seeds: the IQM is the mean, and the 95% interval is exactly the range.
+  for (int n : {2, 3}) {
+    CAPTURE(n);
+    const std::vector<double> v = scores(n);
+    const Interval ci = stratified_bootstrap(matrix(n, 1, v), Aggregate::kIqm);
+    CHECK(near(ci.point, std::accumulate(v.begin(), v.end(), 0.0) / n));
+    CHECK(ci.low == v.front());
+    CHECK(ci.high == v.back());
+    CHECK(few_runs_caveat(n, 0.95) == std::to_string(n) + " seeds: the IQM trims nothing (it is "
+                                      "the mean), and the 95% CI is the min-max of the scores");
+  }
+  // 4 seeds: the IQM trims one from each end, but 3 draws of one run out of 4 (5% each way)
+  // still make the interval the range.
+  const Interval ci4 = stratified_bootstrap(matrix(4, 1, scores(4)), Aggregate::kIqm);
+  CHECK(ci4.low == scores(4).front());
+  CHECK(ci4.high == scores(4).back());
+  CHECK(few_runs_caveat(4, 0.95) == "4 seeds: the 95% CI is the min-max of the scores");
+  // From 5 seeds on, both mean what they say: the interval is inside the range.
+  const Interval ci5 = stratified_bootstrap(matrix(5, 1, scores(5)), Aggregate::kIqm);
+  CHECK(ci5.low > scores(5).front());
+  CHECK(ci5.high < scores(5).back());
+  CHECK(few_runs_caveat(5, 0.95).empty());
+  CHECK(few_runs_caveat(10, 0.95).empty());
+  CHECK(few_runs_caveat(1, 0.95).find("a single point") != std::string::npos);
+  // A wider interval reaches the range with more seeds.
+  BootstrapOptions wide;
+  wide.confidence = 0.999;
+  const Interval ci999 = stratified_bootstrap(matrix(5, 1, scores(5)), Aggregate::kIqm, wide);
+  CHECK(ci999.low == scores(5).front());
+  CHECK(ci999.high == scores(5).back());
+  CHECK(few_runs_caveat(5, 0.999) == "5 seeds: the 99.9% CI is the min-max of the scores");
+  CHECK(few_runs_caveat(7, 0.999).empty());
 }
