@@ -1,6 +1,7 @@
 // orthorl train: one run of an agent, from a preset or a config file, with overrides.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -12,18 +13,40 @@ namespace orthorl::cli {
 
 namespace {
 
-// The preset table for --help: every key with its default per preset.
+// The keys for --help, from the agents' config structs: every key with its default, what it
+// means and where the default comes from; per agent, the defaults of its first preset and what
+// its other presets change.
 std::string preset_table() {
-  std::string s = "\nPresets (their agent, the source of their values, every key with its value):\n";
-  for (const auto& p : rl::presets()) {
-    s += "  " + p.name + " (" + p.agent + "; " + p.source + "):\n";
-    for (auto it = p.config.begin(); it != p.config.end(); ++it)
-      s += "    " + it.key() + " = " + it.value().dump() + "\n";
+  std::string s =
+      "\nKeys (override with --set key=value, or in a --config file): key = default, what it\n"
+      "means, and [where the default comes from: paper = the paper's Appendix A table,\n"
+      "purejaxrl = its DQN, which the table follows, ours = our choice where both are\n"
+      "silent].\n";
+  std::vector<std::string> agents_done;
+  for (const rl::Preset& first : rl::presets()) {
+    if (std::find(agents_done.begin(), agents_done.end(), first.agent) != agents_done.end())
+      continue;
+    agents_done.push_back(first.agent);
+    s += "\n" + first.agent + ", with the defaults of preset " + first.name + " (" + first.source +
+         "):\n";
+    for (const rl::KeyDoc& k : rl::find_agent(first.agent).keys()) {
+      std::string key = "  " + k.name + " = " + first.config.at(k.name).dump();
+      key.resize(std::max<size_t>(key.size() + 1, 38), ' ');
+      s += key + k.doc + " [" + rl::to_string(k.source) + "]\n";
+    }
+    for (const rl::Preset& p : rl::presets()) {
+      if (p.agent != first.agent || p.name == first.name) continue;
+      std::string diff;
+      for (auto it = p.config.begin(); it != p.config.end(); ++it)
+        if (first.config.at(it.key()) != it.value())
+          diff += (diff.empty() ? "" : ", ") + it.key() + " = " + it.value().dump();
+      s += "  preset " + p.name + " differs in: " + diff + "\n";
+    }
   }
-  return s + "Any key can be overridden with --set key=value, or in a --config file.\n"
-             "Exit status: 0 finished, 1 the run failed (diverged loss, corrupt checkpoint, I/O),\n"
-             "2 bad input (a flag, a config value, a file), 3 stopped by a signal (checkpoint\n"
-             "written: rerun with --resume).\n";
+  return s +
+         "\nExit status: 0 finished, 1 the run failed (diverged loss, corrupt checkpoint, I/O),\n"
+         "2 bad input (a flag, a config value, a file), 3 stopped by a signal (checkpoint\n"
+         "written: rerun with --resume).\n";
 }
 
 struct TrainArgs {
@@ -31,7 +54,7 @@ struct TrainArgs {
   std::vector<std::string> sets;
   int64_t steps = 0, seed = 0;
   int threads = 0;
-  bool resume = false, force = false;
+  bool resume = false, force = false, strict = false;
 };
 
 // The config request of a train invocation: preset or file, then the named options, then --set.
@@ -82,6 +105,8 @@ void add_train_command(CLI::App& app) {
   sub->add_option("--out", args->out, "Run directory")->required();
   sub->add_flag("--resume", args->resume, "Continue from the run directory's checkpoint");
   sub->add_flag("--force", args->force, "Discard a run already in the run directory");
+  sub->add_flag("--strict", args->strict,
+                "Refuse (exit 2) a config that can never learn, instead of warning");
   sub->footer(preset_table());
   sub->callback([sub, args] {
     if (args->resume && args->force)
@@ -90,13 +115,22 @@ void add_train_command(CLI::App& app) {
     if (sub->count("--seed") && args->seed < 0)
       throw InputError("--seed " + std::to_string(args->seed) + "; accepted: an integer >= 0");
     const uint64_t seed = sub->count("--seed") ? uint64_t(args->seed) : c.seed.value_or(0);
+    // A run that can never learn: a warning, or bad input under --strict.
+    const rl::AgentEntry& agent = rl::find_agent(c.agent);
+    const std::vector<std::string> warnings = agent.warnings(c.config);
+    if (args->strict && !warnings.empty()) {
+      std::string all;
+      for (const std::string& w : warnings) all += (all.empty() ? "" : "; ") + w;
+      throw InputError("--strict: " + all);
+    }
+    for (const std::string& w : warnings) std::fprintf(stderr, "orthorl: warning: %s\n", w.c_str());
     rl::install_stop_handlers();
     rl::TrainOptions opt;
     opt.out_dir = args->out;
     opt.resume = args->resume;
     opt.force = args->force;
     opt.progress = ::isatty(2);
-    const rl::TrainResult r = rl::find_agent(c.agent).train(c.config, seed, opt);
+    const rl::TrainResult r = agent.train(c.config, seed, opt);
     if (r.status != "finished") {
       std::fprintf(stderr,
                    "orthorl: stopped by signal %d at env step %lld; checkpoint written to %s; "

@@ -66,7 +66,8 @@ DqnAgent::DqnAgent(const DqnExperiment& c, uint64_t seed)
       target_params_(nn::parameters<float>(target_)),
       adam_(online_params_, nn::AdamConfig{c.algo.lr}),
       buffer_(c.algo.buffer_size, obs_size_),
-      epsilon_{c.algo.epsilon_start, c.algo.epsilon_final, c.algo.epsilon_anneal_time} {
+      learning_starts_(schedule(c).learning_starts),
+      epsilon_{c.algo.epsilon_start, c.algo.epsilon_final, schedule(c).epsilon_anneal_time} {
   obs_prev_.resize(size_t(c.run.num_envs) * obs_size_);
 }
 
@@ -75,7 +76,7 @@ void DqnAgent::start(uint64_t seed) { envs_.reset(seed); }
 void DqnAgent::iterate() {
   const DqnConfig& a = c_.algo;
   act_and_store();
-  if (env_steps_ > a.learning_starts && buffer_.size() >= a.batch_size &&
+  if (env_steps_ > learning_starts_ && buffer_.size() >= a.batch_size &&
       env_steps_ % a.training_interval == 0)
     learn();
   if (env_steps_ % a.target_update_interval == 0)
@@ -184,7 +185,10 @@ void DqnAgent::archive(Archive& ar) {
 
 TrainResult train_dqn(const DqnExperiment& c, uint64_t seed, const TrainOptions& options) {
   validate(c);
-  Run run({"dqn", c.to_json(), seed, c.run, c.network}, options);
+  const DqnSchedule s = schedule(c);
+  const nlohmann::json followed = {{"learning_starts", s.learning_starts},
+                                   {"epsilon_anneal_time", s.epsilon_anneal_time}};
+  Run run({"dqn", c.to_json(), seed, c.run, c.network, followed}, options);
   DqnAgent agent(c, seed);
   return run.train(agent);
 }

@@ -63,6 +63,7 @@ class DqnAgent : public Agent {
   std::vector<nn::Param*> online_params_, target_params_;
   nn::Adam adam_;
   ReplayBuffer buffer_;
+  const int64_t learning_starts_;  // env steps (schedule(c))
   nn::LinearSchedule epsilon_;
 
   // Reused buffers: a steady-state iteration allocates nothing.

@@ -32,6 +32,15 @@ void from_json(const nlohmann::json& j, ProjectionInit& i) {
 
 namespace orthorl::rl {
 
+std::string to_string(KeySource s) {
+  switch (s) {
+    case KeySource::kPaper: return "paper";
+    case KeySource::kPurejaxrl: return "purejaxrl";
+    case KeySource::kOurs: return "ours";
+  }
+  return "?";
+}
+
 std::vector<std::string> RunConfig::env_option_list() const {
   std::vector<std::string> kv;
   std::stringstream ss(env_options);

@@ -8,8 +8,10 @@
 // earlier config.json files use.
 #pragma once
 
+#include <concepts>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "nn/activation.hpp"
@@ -31,32 +33,66 @@ void from_json(const nlohmann::json& j, ProjectionInit& i);
 
 namespace orthorl::rl {
 
+// Where a key's default comes from, as `train --help` says: the paper's appendix table,
+// purejaxrl (which the paper's DQN follows), or our choice where both are silent.
+enum class KeySource { kPaper, kPurejaxrl, kOurs };
+std::string to_string(KeySource s);  // "paper", "purejaxrl", "ours"
+
+// One key of a flat config: its name, one line on what it means, where its default comes from.
+struct KeyDoc {
+  std::string name, doc;
+  KeySource source;
+};
+
+// Every config part names its keys once, in its for_each_key(part, f), which calls
+// f(name, member, doc, source) for each key in order. The JSON form, the key list of error
+// messages and `train --help` all come from it, so that no second table can drift.
+
 struct RunConfig {
-  std::string env = "CartPole-v1";   // environment id (envs/registry.hpp)
-  std::string env_options = "";      // env options, "key=value;key=value" (the env family checks them)
-  int64_t total_timesteps = 500000;  // env steps over all training envs
-  int num_envs = 10;                 // training envs in the vector env
-  int test_envs = 128;               // evaluation episodes per evaluation, run in parallel
-  int num_evals = 100;               // evaluations over training
-  double test_epsilon = 0.0;         // epsilon-random actions during evaluation (discrete)
-  int checkpoint_every_evals = 10;   // write checkpoint/ every this many evaluations
-  int threads = 1;                   // threads that step each vector env (ThreadTeam)
+  std::string env = "CartPole-v1";
+  std::string env_options = "";
+  int64_t total_timesteps = 500000;
+  int num_envs = 10;
+  int test_envs = 128;
+  int num_evals = 100;
+  double test_epsilon = 0.0;
+  int checkpoint_every_evals = 10;
+  int threads = 1;
 
   // The env options as key=value strings.
   std::vector<std::string> env_option_list() const;
 };
 
+template <typename C, typename F>
+  requires std::same_as<std::remove_const_t<C>, RunConfig>
+void for_each_key(C& c, F&& f) {
+  using enum KeySource;
+  f("env", c.env, "environment id (orthorl env list)", kPaper);
+  f("env_options", c.env_options,
+    "env options, \"key=value;key=value\" (the env family checks them)", kOurs);
+  f("total_timesteps", c.total_timesteps,
+    "env steps over all training envs; the *_fraction schedules scale with it", kPaper);
+  f("num_envs", c.num_envs, "training envs in the vector env", kPaper);
+  f("test_envs", c.test_envs, "greedy episodes per evaluation, run in parallel", kPaper);
+  f("num_evals", c.num_evals, "evaluations over training, one every total_timesteps / num_evals",
+    kPaper);
+  f("test_epsilon", c.test_epsilon, "epsilon-random actions during evaluation (discrete)", kPaper);
+  f("checkpoint_every_evals", c.checkpoint_every_evals,
+    "write checkpoint/ every this many evaluations", kOurs);
+  f("threads", c.threads, "threads that step each vector env (the same bytes at any count)", kOurs);
+}
+
 struct NetworkConfig {
-  int encoder_layers = 2;            // Linear+activation layers of the MLP encoder
-  int encoder_width = 128;           // D, the encoder feature dim
-  int head_hidden_layers = 0;        // hidden layers of each head
-  int head_width = 64;               // their width (unused with 0 hidden layers)
-  nn::Activation activation = nn::Activation::kReLU;  // relu or tanh
-  nn::Init init = nn::Init::kLecunNormal;             // kernel init (biases zero)
-  nn::ProjectionMode projection = nn::ProjectionMode::kFixed;  // none, fixed, trainable, gaussian
-  int k = 2;                         // bottleneck dimension; the baseline (none) has k = D
-  nn::ProjectionInit projection_init = nn::ProjectionInit::kQr;  // qr, svd or polar
-  bool projection_layer_norm = false;  // LayerNorm after the projection (PQN's choice)
+  int encoder_layers = 2;
+  int encoder_width = 128;
+  int head_hidden_layers = 0;
+  int head_width = 64;
+  nn::Activation activation = nn::Activation::kReLU;
+  nn::Init init = nn::Init::kLecunNormal;
+  nn::ProjectionMode projection = nn::ProjectionMode::kFixed;
+  int k = 2;
+  nn::ProjectionInit projection_init = nn::ProjectionInit::kQr;
+  bool projection_layer_norm = false;
 
   // The width of h: k, or D for the baseline. The one place that rule is written.
   int bottleneck_width() const {
@@ -64,13 +100,57 @@ struct NetworkConfig {
   }
 };
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RunConfig, env, env_options, total_timesteps,
-                                                num_envs, test_envs, num_evals, test_epsilon,
-                                                checkpoint_every_evals, threads)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(NetworkConfig, encoder_layers, encoder_width,
-                                                head_hidden_layers, head_width, activation, init,
-                                                projection, k, projection_init,
-                                                projection_layer_norm)
+template <typename C, typename F>
+  requires std::same_as<std::remove_const_t<C>, NetworkConfig>
+void for_each_key(C& c, F&& f) {
+  using enum KeySource;
+  f("encoder_layers", c.encoder_layers,
+    "Linear+activation layers of the MLP encoder (the table says \"Linear\")", kOurs);
+  f("encoder_width", c.encoder_width, "D, the encoder feature dim (the width of z)", kPaper);
+  f("head_hidden_layers", c.head_hidden_layers,
+    "hidden layers of each head (0: one Linear k -> |A|)", kPaper);
+  f("head_width", c.head_width,
+    "their width (the table's Q-head feature dim; unused with 0 layers)", kPaper);
+  f("activation", c.activation, "relu or tanh", kPaper);
+  f("init", c.init, "kernel init (Flax's default; biases zero): lecun_normal, ...", kPurejaxrl);
+  f("projection", c.projection, "none (the baseline), fixed, trainable or gaussian", kPaper);
+  f("k", c.k,
+    "bottleneck dimension, the width of h = B^T z (2: the paper's k_min on Classic Control); "
+    "D with projection none", kOurs);
+  f("projection_init", c.projection_init, "how an orthonormal B is drawn: qr, svd or polar",
+    kPaper);
+  f("projection_layer_norm", c.projection_layer_norm, "LayerNorm after the projection (PQN's)",
+    kOurs);
+}
+
+// The JSON form of each part: an object with every key of for_each_key; from JSON, missing keys
+// keep their defaults.
+template <typename C>
+void keys_to_json(nlohmann::json& j, const C& c) {
+  j = nlohmann::json::object();
+  for_each_key(c, [&](const char* name, const auto& member, const char*, KeySource) {
+    j[name] = member;
+  });
+}
+template <typename C>
+void keys_from_json(const nlohmann::json& j, C& c) {
+  c = C{};
+  for_each_key(c, [&](const char* name, auto& member, const char*, KeySource) {
+    if (j.contains(name)) j.at(name).get_to(member);
+  });
+}
+template <typename C>
+void append_key_docs(std::vector<KeyDoc>& out) {
+  const C c{};
+  for_each_key(c, [&](const char* name, const auto&, const char* doc, KeySource source) {
+    out.push_back({name, doc, source});
+  });
+}
+
+inline void to_json(nlohmann::json& j, const RunConfig& c) { keys_to_json(j, c); }
+inline void from_json(const nlohmann::json& j, RunConfig& c) { keys_from_json(j, c); }
+inline void to_json(nlohmann::json& j, const NetworkConfig& c) { keys_to_json(j, c); }
+inline void from_json(const nlohmann::json& j, NetworkConfig& c) { keys_from_json(j, c); }
 
 // Range checks; throw InputError naming the key, its value and what is accepted.
 void validate(const RunConfig& c);
@@ -92,6 +172,14 @@ struct ExperimentConfig {
   // From a flat object: every key must belong to one part (InputError listing the keys
   // otherwise); missing keys keep their defaults.
   static ExperimentConfig from_json(const nlohmann::json& j);
+  // Every key of the three parts, in the order of the JSON form's parts.
+  static std::vector<KeyDoc> key_docs() {
+    std::vector<KeyDoc> docs;
+    append_key_docs<RunConfig>(docs);
+    append_key_docs<NetworkConfig>(docs);
+    append_key_docs<AlgoConfig>(docs);
+    return docs;
+  }
 };
 
 // Throws InputError naming the unknown key of `given` and listing `known`'s keys.

@@ -57,10 +57,12 @@ TrainResult Run::train(Agent& agent) {
     load_checkpoint(agent);
   } else {
     agent.start(spec_.seed);
-    writer_.write_config({{"algorithm", spec_.algorithm},
-                          {"seed", spec_.seed},
-                          {"config", spec_.config},
-                          {"build", build_info()}});
+    nlohmann::json config = {{"algorithm", spec_.algorithm},
+                             {"seed", spec_.seed},
+                             {"config", spec_.config},
+                             {"build", build_info()}};
+    if (!spec_.schedule.empty()) config["schedule"] = spec_.schedule;
+    writer_.write_config(config);
   }
   const int64_t total = spec_.run.total_timesteps;
   while (agent.env_steps() < total) {

@@ -52,6 +52,8 @@ struct RunSpec {
   uint64_t seed = 0;
   RunConfig run;
   NetworkConfig network;
+  nlohmann::json schedule;  // the agent's schedules in env steps, as followed; config.json's
+                            // "schedule" (none if empty)
 };
 
 class Run {

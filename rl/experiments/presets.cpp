@@ -24,6 +24,10 @@ const std::vector<AgentEntry>& agents() {
        },
        [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
          return train_dqn(DqnExperiment::from_json(flat), seed, options);
+       },
+       DqnExperiment::key_docs,
+       [](const nlohmann::json& flat) {
+         return learning_warnings(DqnExperiment::from_json(flat));
        }},
   };
   return table;

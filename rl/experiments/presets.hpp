@@ -41,6 +41,10 @@ struct AgentEntry {
   // canonical form config.json records.
   nlohmann::json (*canonical)(const nlohmann::json& flat);
   TrainResult (*train)(const nlohmann::json& flat, uint64_t seed, const TrainOptions& options);
+  // Every key of its config: name, meaning, source of the default (one per config struct field).
+  std::vector<KeyDoc> (*keys)();
+  // Why a canonical config can never learn (one sentence each; empty if it can).
+  std::vector<std::string> (*warnings)(const nlohmann::json& flat);
 };
 const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
 

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <set>
 
 #include "rl/agents/dqn_config.hpp"
 #include "rl/core/overrides.hpp"
@@ -30,13 +31,13 @@ TEST_CASE("presets hold exactly the paper's Classic Control DQN table") {
     CHECK(!c.algo.lr_linear_decay);
     CHECK(c.algo.buffer_size == 10000);
     CHECK(c.algo.batch_size == 128);
-    CHECK(c.algo.learning_starts == 10000);
+    CHECK(schedule(c).learning_starts == 10000);
     CHECK(c.algo.training_interval == 10);
     CHECK(c.algo.target_update_interval == 500);
     CHECK(c.algo.tau == 1.0);
     CHECK(c.algo.epsilon_start == 1.0);
     CHECK(c.algo.epsilon_final == 0.05);
-    CHECK(c.algo.epsilon_anneal_time == 250000);
+    CHECK(schedule(c).epsilon_anneal_time == 250000);
     CHECK(c.algo.loss == TdLoss::kMse);
     CHECK(c.network.encoder_width == 128);
     CHECK(c.network.head_hidden_layers == 0);
@@ -53,21 +54,75 @@ TEST_CASE("presets hold exactly the paper's Classic Control DQN table") {
                        InputError);
 }
 
+TEST_CASE("the schedules scale with total_timesteps unless set in env steps") {
+  DqnExperiment c;
+  c.run.total_timesteps = 100000;
+  CHECK(schedule(c).learning_starts == 2000);
+  CHECK(schedule(c).epsilon_anneal_time == 50000);
+  c.run.total_timesteps = 1;  // the anneal takes at least one step
+  CHECK(schedule(c).learning_starts == 0);
+  CHECK(schedule(c).epsilon_anneal_time == 1);
+  c.run.total_timesteps = 100000;
+  c.algo.learning_starts = 0;
+  c.algo.epsilon_anneal_time = 12345;
+  CHECK(schedule(c).learning_starts == 0);
+  CHECK(schedule(c).epsilon_anneal_time == 12345);
+  c.algo.epsilon_anneal_time = 0;
+  CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("-1 to follow epsilon_anneal_fraction"),
+                       InputError);
+  c.algo.epsilon_anneal_time = -1;
+  c.algo.learning_starts_fraction = 1.5;
+  CHECK_THROWS_WITH_AS(validate(c), doctest::Contains("learning_starts_fraction must be in [0, 1]"),
+                       InputError);
+}
+
+TEST_CASE("a config that can never learn is named, and the paper's is not") {
+  DqnExperiment c;
+  CHECK(learning_warnings(c).empty());
+  c.run.total_timesteps = 100;  // learning would start at step 2, but a batch needs 128
+  auto w = learning_warnings(c);
+  REQUIRE(w.size() == 2);
+  CHECK(w[0].find("never learns: batch_size = 128") != std::string::npos);
+  CHECK(w[1].find("buffer_size = 10000") != std::string::npos);
+  c.run.total_timesteps = 20000;
+  c.algo.learning_starts = 20000;
+  c.algo.buffer_size = 20000;
+  w = learning_warnings(c);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].find("learning_starts = 20000 is at or after its last step") != std::string::npos);
+}
+
 TEST_CASE("the flat JSON form keeps every key name of earlier config.json files") {
   const nlohmann::json j = DqnExperiment{}.to_json();
   for (const char* key :
        {"env", "total_timesteps", "num_envs", "gamma", "lr", "lr_linear_decay", "buffer_size",
         "batch_size", "learning_starts", "training_interval", "target_update_interval", "tau",
         "epsilon_start", "epsilon_final", "epsilon_anneal_time", "encoder_layers",
+        "learning_starts_fraction", "epsilon_anneal_fraction",
         "encoder_width", "head_hidden_layers", "head_width", "activation", "init", "projection",
         "k", "projection_init", "projection_layer_norm", "loss", "max_grad_norm", "test_envs",
         "num_evals", "test_epsilon", "checkpoint_every_evals", "threads", "env_options"}) {
     CAPTURE(key);
     CHECK(j.contains(key));
   }
-  CHECK(j.size() == 33);
+  CHECK(j.size() == 35);
   CHECK(j.at("init") == "lecun_normal");
   CHECK(DqnExperiment::from_json(j).to_json() == j);
+}
+
+TEST_CASE("every key has one description and a source, from the config structs themselves") {
+  const nlohmann::json j = DqnExperiment{}.to_json();
+  const std::vector<KeyDoc> docs = DqnExperiment::key_docs();
+  CHECK(docs.size() == j.size());
+  std::set<std::string> named;
+  for (const KeyDoc& d : docs) {
+    CAPTURE(d.name);
+    CHECK(j.contains(d.name));
+    CHECK(named.insert(d.name).second);
+    CHECK(d.doc.size() >= 5);
+    CHECK(!to_string(d.source).empty());
+  }
+  CHECK(find_agent("dqn").keys().size() == docs.size());
 }
 
 TEST_CASE("overrides are checked against the preset's keys and types") {
