@@ -36,10 +36,11 @@ TEST_CASE("--version prints the version, commit, GEMM backend, compiler and buil
   CHECK(r.err.empty());
   CHECK(std::regex_search(r.out, std::regex("^orthorl [0-9]+\\.[0-9]+\\.[0-9]+\n")));
   std::smatch m;
-  REQUIRE(std::regex_search(r.out, m, std::regex("\ngit commit: ([0-9a-f]{12}(-dirty)?|unknown)\n")));
+  const std::regex commit("\ngit commit: ([0-9a-f]{12}(-dirty)?|unknown)\n");
+  REQUIRE(std::regex_search(r.out, m, commit));
   const std::string head = source_commit();
   if (!head.empty()) CHECK(m[1].str().substr(0, 12) == head);
   CHECK(r.out.find("\nGEMM: " + std::string(orthorl::gemm_backend()) + "\n") != std::string::npos);
   CHECK(std::regex_search(r.out, std::regex("\ncompiler: [A-Za-z]+ [0-9.]+\n")));
-  CHECK(std::regex_search(r.out, std::regex("\nbuild type: (Release|Debug|RelWithDebInfo|\\w+)\n")));
+  CHECK(std::regex_search(r.out, std::regex("\nbuild type: \\w+\n")));
 }
