@@ -1,6 +1,4 @@
 // orthorl train: one run of an agent, from a preset or a config file, with overrides.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -54,7 +52,7 @@ struct TrainArgs {
   std::vector<std::string> sets;
   int64_t steps = 0, seed = 0;
   int threads = 0;
-  bool resume = false, force = false, strict = false;
+  bool resume = false, force = false, strict = false, quiet = false;
 };
 
 // The config request of a train invocation: preset or file, then the named options, then --set.
@@ -107,6 +105,8 @@ void add_train_command(CLI::App& app) {
   sub->add_flag("--force", args->force, "Discard a run already in the run directory");
   sub->add_flag("--strict", args->strict,
                 "Refuse (exit 2) a config that can never learn, instead of warning");
+  sub->add_flag("--quiet", args->quiet,
+                "No progress on stderr (else a live line on a terminal, plain lines in a file)");
   sub->footer(preset_table());
   sub->callback([sub, args] {
     if (args->resume && args->force)
@@ -129,7 +129,7 @@ void add_train_command(CLI::App& app) {
     opt.out_dir = args->out;
     opt.resume = args->resume;
     opt.force = args->force;
-    opt.progress = ::isatty(2);
+    opt.progress = rl::progress_mode(args->quiet);
     const rl::TrainResult r = agent.train(c.config, seed, opt);
     if (r.status != "finished") {
       std::fprintf(stderr,

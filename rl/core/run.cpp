@@ -23,6 +23,7 @@ constexpr const char* kRunFiles[] = {"config.json", "metrics.csv", "eval_episode
 Run::Run(RunSpec spec, TrainOptions options)
     : spec_(std::move(spec)),
       opt_(std::move(options)),
+      progress_(opt_.progress),
       writer_(opt_.out_dir),
       evaluator_(spec_.run),
       eval_interval_(std::max<int64_t>(1, spec_.run.total_timesteps / spec_.run.num_evals)),
@@ -114,18 +115,24 @@ void Run::evaluate_and_log(Agent& agent) {
   last_eval_return_ = mean;
   last_row_steps_ = steps;
   last_row_wall_ = wall;
-  if (opt_.progress) progress_line(mean);
+  show_progress(mean);
 }
 
-void Run::progress_line(double last_return) const {
+// Steps, speed since this process started, the last eval return and the time left; a plain
+// line at every tenth of the evaluations.
+void Run::show_progress(double last_return) {
   const double wall = seconds_since_start();
   const int64_t steps = last_row_steps_, total = spec_.run.total_timesteps;
   const double rate = double(steps - resumed_steps_) / std::max(1e-9, wall - wall_offset_);
-  const double eta = double(total - steps) / std::max(1e-9, rate);
-  std::fprintf(stderr, "\r%s seed %llu: %lld/%lld steps  %.0f steps/s  ETA %.0fs  eval %.1f   ",
-               spec_.run.env.c_str(), (unsigned long long)spec_.seed, (long long)steps,
-               (long long)total, rate, eta, last_return);
-  if (steps >= total) std::fprintf(stderr, "\n");
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "%s seed %llu: %lld/%lld steps (%.0f%%), %.0f steps/s, eval return %.1f, ETA %s",
+                spec_.run.env.c_str(), (unsigned long long)spec_.seed, (long long)steps,
+                (long long)total, 100.0 * double(steps) / double(total), rate, last_return,
+                format_duration(double(total - steps) / std::max(1e-9, rate)).c_str());
+  const int64_t tenth = std::max(1, spec_.run.num_evals / 10);
+  progress_.update(text, (evals_done_ + 1) % tenth == 0 || steps >= total);
+  if (steps >= total) progress_.finish();
 }
 
 double Run::seconds_since_start() const {

@@ -4,7 +4,9 @@
 //   prepare the directory   lock it; refuse one that holds a run unless resuming or forced
 //   start or resume         agent.start(seed) and config.json, or the checkpoint read back
 //   loop                    agent.iterate() until total_timesteps; every total / num_evals
-//                           env steps: evaluate, diagnose, log a metrics row, print progress;
+//                           env steps: evaluate, diagnose, log a metrics row, show progress
+//                           (a live line on a terminal, a plain line every tenth of the run
+//                           otherwise);
 //                           every checkpoint_every_evals evaluations: checkpoint
 //   stop                    on SIGTERM, SIGUSR1 or SIGINT (rl/core/signals.hpp): checkpoint and
 //                           return "interrupted" (the command exits 3)
@@ -23,6 +25,7 @@
 
 #include "rl/core/agent.hpp"
 #include "rl/core/config.hpp"
+#include "rl/core/progress.hpp"
 #include "rl/core/run_layout.hpp"
 #include "rl/core/run_lock.hpp"
 
@@ -32,7 +35,7 @@ struct TrainOptions {
   std::string out_dir;           // run directory; empty: write nothing
   bool resume = false;           // continue from out_dir/checkpoint/state.ckpt
   bool force = false;            // discard a run already in out_dir and start over
-  bool progress = false;         // a progress line on stderr (the CLI sets it for terminals)
+  ProgressMode progress = ProgressMode::kOff;  // progress on stderr (rl/core/progress.hpp)
   int64_t stop_at_steps = 0;     // tests: checkpoint and stop as a signal would, at this step
 };
 
@@ -69,7 +72,7 @@ class Run {
   void save_checkpoint(Agent& agent);
   void load_checkpoint(Agent& agent);
   void archive_counters(Archive& ar);
-  void progress_line(double last_return) const;
+  void show_progress(double last_return);
   double seconds_since_start() const;
   TrainResult result(const std::string& status, const Agent& agent) const;
   std::string checkpoint_path() const { return opt_.out_dir + "/checkpoint/state.ckpt"; }
@@ -77,6 +80,7 @@ class Run {
   const RunSpec spec_;
   const TrainOptions opt_;
   std::unique_ptr<RunLock> lock_;
+  Progress progress_;
   RunWriter writer_;
   Evaluator evaluator_;
   const int64_t eval_interval_;
