@@ -16,12 +16,14 @@ void add_demo_command(CLI::App& app) {
   auto out = std::make_shared<std::string>("runs/demo");
   auto jobs = std::make_shared<int>(2);
   auto seeds = std::make_shared<int>(3);
+  auto quiet = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand(
       "demo", "CartPole-v1 DQN sweep over k in {none,1,2,4} with its report (a few minutes)");
   sub->add_option("--out", *out, "Sweep directory")->capture_default_str();
   sub->add_option("--jobs", *jobs, "Runs at once")->capture_default_str();
   sub->add_option("--seeds", *seeds, "Seeds per k")->capture_default_str();
-  sub->callback([out, jobs, seeds] {
+  sub->add_flag("--quiet", *quiet, "No progress on stderr");
+  sub->callback([out, jobs, seeds, quiet] {
     rl::SweepSpec spec;
     spec.presets = {"cartpole-dqn"};
     spec.ks = {"none", "1", "2", "4"};
@@ -34,7 +36,8 @@ void add_demo_command(CLI::App& app) {
                 "each) into %s, %d at a time\n",
                 spec.ks.size() * size_t(*seeds), *seeds, out->c_str(), *jobs);
     std::fflush(stdout);
-    const rl::SweepReport r = rl::run_sweep(spec, *jobs, std::string(exe, n));
+    const rl::SweepReport r =
+        rl::run_sweep(spec, *jobs, std::string(exe, n), rl::progress_mode(*quiet));
     std::printf("%d runs: %d already finished, %d finished now, %zu failed\n", r.total, r.skipped,
                 r.finished, r.failed.size());
     if (!r.failed.empty() || r.interrupted) throw CLI::RuntimeError(1);

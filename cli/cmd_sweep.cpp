@@ -33,7 +33,7 @@ struct SweepArgs {
   rl::SweepSpec spec;
   int jobs = 2;
   std::string slurm;
-  bool emit_slurm = false;
+  bool emit_slurm = false, quiet = false;
 };
 
 }  // namespace
@@ -52,6 +52,8 @@ void add_sweep_command(CLI::App& app) {
   sub->add_option("--set", a->spec.overrides, "Override a preset key in every run");
   sub->add_option("--jobs", a->jobs, "Runs at once on this machine")->capture_default_str();
   sub->add_option("--out", a->spec.out, "Sweep directory")->required();
+  sub->add_flag("--quiet", a->quiet,
+                "No progress on stderr (else a live line on a terminal, a line per run in a file)");
   sub->add_flag("--emit-slurm", a->emit_slurm,
                 "Write sweep.sbatch (a Slurm job array) and tasks.txt instead of running");
   sub->callback([a] {
@@ -63,7 +65,8 @@ void add_sweep_command(CLI::App& app) {
       std::printf("wrote %s (submit with: sbatch %s)\n", script.c_str(), script.c_str());
       return;
     }
-    const rl::SweepReport r = rl::run_sweep(a->spec, a->jobs, exe);
+    const rl::SweepReport r =
+        rl::run_sweep(a->spec, a->jobs, exe, rl::progress_mode(a->quiet));
     std::printf("sweep %s: %d runs, %d already finished, %d finished now, %zu running elsewhere, "
                 "%zu failed%s\n",
                 a->spec.out.c_str(), r.total, r.skipped, r.finished, r.elsewhere.size(),

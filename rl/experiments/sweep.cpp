@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <algorithm>
 #include <filesystem>
@@ -150,7 +151,28 @@ void claim_sweep_dir(const SweepSpec& spec) {
   atomic_write_file(path, mine.dump(2) + "\n");
 }
 
-SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe) {
+namespace {
+
+// "sweep DIR: 5/12 done (2 already), 2 running, 1 failed, 1m05s, ETA 2m10s; <event>"
+std::string sweep_progress_text(const SweepSpec& spec, const SweepReport& rep, size_t running,
+                                double seconds, const std::string& event) {
+  const int done = rep.skipped + rep.finished;
+  const int left = rep.total - done - int(rep.failed.size() + rep.elsewhere.size());
+  std::string s = "sweep " + spec.out + ": " + std::to_string(done) + "/" +
+                  std::to_string(rep.total) + " done";
+  if (rep.skipped > 0) s += " (" + std::to_string(rep.skipped) + " already)";
+  s += ", " + std::to_string(running) + " running";
+  if (!rep.failed.empty()) s += ", " + std::to_string(rep.failed.size()) + " failed";
+  s += ", " + format_duration(seconds);
+  if (rep.finished > 0 && left > 0)
+    s += ", ETA " + format_duration(double(left) * seconds / double(rep.finished));
+  return event.empty() ? s : s + "; " + event;
+}
+
+}  // namespace
+
+SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe,
+                      ProgressMode progress_mode) {
   if (jobs < 1) throw InputError("sweep: --jobs must be >= 1, got " + std::to_string(jobs));
   const auto runs = plan_sweep(spec);
   claim_sweep_dir(spec);
@@ -165,6 +187,13 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe) {
                    [](const SweepRun* a, const SweepRun* b) { return a->seed < b->seed; });
   std::map<pid_t, const SweepRun*> running;
   size_t next = 0;
+  Progress progress(progress_mode);
+  const auto start = std::chrono::steady_clock::now();
+  auto show = [&](const std::string& event, bool milestone) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress.update(sweep_progress_text(spec, rep, running.size(), seconds, event), milestone);
+  };
   // Keep `jobs` children running; reap in completion order.
   while (next < order.size() || !running.empty()) {
     while (!stop_requested() && next < order.size() && int(running.size()) < jobs) {
@@ -178,6 +207,7 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe) {
         continue;
       }
       running[spawn_run(exe, r)] = &r;
+      show("started " + r.env + "/" + r.variant + "/seed" + std::to_string(r.seed), false);
     }
     if (running.empty()) break;
     int status = 0;
@@ -192,15 +222,23 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe) {
     }
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && finished(*it->second)) {
+    const SweepRun& r = *it->second;
+    std::string event = r.env + "/" + r.variant + "/seed" + std::to_string(r.seed);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && finished(r)) {
       ++rep.finished;
-    } else if (RunLock::held_elsewhere(it->second->dir)) {
+      event = "finished " + event;
+    } else if (RunLock::held_elsewhere(r.dir)) {
       // Another process took the run between the check and the child's start.
-      rep.elsewhere.push_back(it->second->dir);
+      rep.elsewhere.push_back(r.dir);
+      event = "running elsewhere: " + event;
     } else if (!stop_requested()) {
-      rep.failed.push_back(it->second->dir);
+      rep.failed.push_back(r.dir);
+      event = "failed " + event;
+    } else {
+      event = "stopped " + event;
     }
     running.erase(it);
+    show(event, true);
   }
   rep.interrupted = stop_requested();
   return rep;

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "rl/core/progress.hpp"
+
 namespace orthorl::rl {
 
 struct SweepSpec {
@@ -47,8 +49,10 @@ struct SweepReport {
   bool interrupted = false;
 };
 
-// Runs every unfinished run, `jobs` at a time, with `exe` as the orthorl binary.
-SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe);
+// Runs every unfinished run, `jobs` at a time, with `exe` as the orthorl binary, showing the
+// runs done and running on stderr (a live line, or a plain line as each run ends).
+SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe,
+                      ProgressMode progress = ProgressMode::kOff);
 
 // A Slurm array script (one task per run) and its task list, written into the sweep dir.
 std::string emit_slurm(const SweepSpec& spec, const std::string& exe);
