@@ -54,6 +54,8 @@ void add_sweep_command(CLI::App& app) {
   sub->add_option("--out", a->spec.out, "Sweep directory")->required();
   sub->add_flag("--quiet", a->quiet,
                 "No progress on stderr (else a live line on a terminal, a line per run in a file)");
+  sub->add_flag("--strict", a->spec.strict,
+                "Refuse (exit 2) a grid with a cell that can never learn, instead of warning");
   sub->add_flag("--emit-slurm", a->emit_slurm,
                 "Write sweep.sbatch (a Slurm job array) and tasks.txt instead of running");
   sub->callback([a] {

@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <algorithm>
 #include <filesystem>
@@ -64,11 +65,18 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
       if (r.projection != "none") request.overrides.push_back("k=" + std::to_string(r.k));
       if (spec.steps > 0) request.overrides.push_back("total_timesteps=" + std::to_string(spec.steps));
       request.overrides.insert(request.overrides.end(), spec.overrides.begin(), spec.overrides.end());
+      ResolvedConfig cell;
       try {
-        resolve_config(request);
+        cell = resolve_config(request);
       } catch (const InputError& e) {
         throw InputError("sweep: the cell " + r.env + "/" + r.variant + " is not a valid run: " +
                          e.what());
+      }
+      // A cell that can never learn: refused under --strict, else warned about once.
+      for (const std::string& w : find_agent(cell.agent).warnings(cell.config)) {
+        const std::string what = "the cell " + r.env + "/" + r.variant + ": " + w;
+        if (spec.strict) throw InputError("sweep --strict: " + what);
+        r.warnings.push_back(what);
       }
       for (int seed = 0; seed < spec.seeds; ++seed) {
         SweepRun s = r;
@@ -101,6 +109,14 @@ nlohmann::json spec_json(const SweepSpec& s) {
 }
 
 bool finished(const SweepRun& r) { return fs::exists(r.dir + "/summary.json"); }
+
+// The warnings of each cell, once (on its seed 0).
+void warn_cells(const std::vector<SweepRun>& runs) {
+  for (const SweepRun& r : runs)
+    if (r.seed == 0)
+      for (const std::string& w : r.warnings)
+        std::fprintf(stderr, "orthorl: warning: %s\n", w.c_str());
+}
 
 // Starts `exe argv...` with OMP_NUM_THREADS=1 and stdout/stderr into <dir>/log.txt.
 pid_t spawn_run(const std::string& exe, const SweepRun& r) {
@@ -175,6 +191,7 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe,
                       ProgressMode progress_mode) {
   if (jobs < 1) throw InputError("sweep: --jobs must be >= 1, got " + std::to_string(jobs));
   const auto runs = plan_sweep(spec);
+  warn_cells(runs);
   claim_sweep_dir(spec);
   install_stop_handlers();
   SweepReport rep;
@@ -246,6 +263,7 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe,
 
 std::string emit_slurm(const SweepSpec& spec, const std::string& exe) {
   const auto runs = plan_sweep(spec);
+  warn_cells(runs);
   claim_sweep_dir(spec);
   std::string tasks;
   for (const auto& r : runs) {

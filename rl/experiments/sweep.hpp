@@ -6,8 +6,9 @@
 // checkpoint but no summary) is resumed with --resume; so a killed sweep, rerun, finishes the
 // rest and loses nothing. A run that another process is training (its lock is held: a second
 // sweep on the same directory, or a Slurm task) is skipped as running elsewhere. Every cell's
-// config is resolved and validated before the first run starts. A sweep directory made with
-// another grid or config is refused.
+// config is resolved and validated before the first run starts; a cell that can never learn is
+// warned about once (refused with strict). A sweep directory made with another grid or config is
+// refused.
 #pragma once
 
 #include <string>
@@ -26,6 +27,7 @@ struct SweepSpec {
   std::vector<std::string> overrides;  // key=value applied to every run
   int64_t steps = 0;                   // total_timesteps override; 0 keeps the preset's
   std::string out;                     // the sweep directory
+  bool strict = false;                 // refuse a cell that can never learn (not in sweep.json)
 };
 
 struct SweepRun {
@@ -33,6 +35,7 @@ struct SweepRun {
   int k = 0;  // 0 for the baseline
   int seed = 0;
   std::vector<std::string> argv;  // the `orthorl train` arguments that produce it
+  std::vector<std::string> warnings;  // why its cell can never learn (AgentEntry::warnings)
 };
 
 // The grid in a fixed order (env, variant, seed), each with its directory and command.

@@ -85,3 +85,25 @@ TEST_CASE("a run that can never learn is warned about, and refused under --stric
   args.insert(args.end(), {"--set", "buffer_size=1000", "--strict", "--force"});
   CHECK(run_binary(args, out).code == 0);
 }
+
+TEST_CASE("a sweep warns once per cell that can never learn, and --strict refuses the grid") {
+  const std::string out = scratch_dir("sweep_never");
+  std::vector<std::string> sweep = {"sweep", "--k", "none,2", "--seeds", "2", "--steps", "500",
+                                    "--set", "num_evals=1", "--set", "test_envs=2", "--quiet",
+                                    "--out", out};
+  auto strict = sweep;
+  strict.push_back("--strict");
+  auto r = run_binary(strict, out);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("sweep --strict: the cell CartPole-v1/none: the replay buffer (buffer_size = "
+                   "10000) is larger than the run") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out + "/sweep.json"));  // refused before it started
+  r = run_binary(sweep, out);
+  CHECK(r.code == 0);
+  // One warning per cell (2), not per run (4).
+  size_t warnings = 0;
+  for (size_t at = r.err.find("warning:"); at != std::string::npos;
+       at = r.err.find("warning:", at + 1))
+    ++warnings;
+  CHECK(warnings == 2);
+}
