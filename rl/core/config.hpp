@@ -111,8 +111,10 @@ void for_each_key(C& c, F&& f) {
     "hidden layers of each head (0: one Linear k -> |A|)", kPaper);
   f("head_width", c.head_width,
     "their width (the table's Q-head feature dim; unused with 0 layers)", kPaper);
-  f("activation", c.activation, "relu or tanh", kPaper);
-  f("init", c.init, "kernel init (Flax's default; biases zero): lecun_normal, ...", kPurejaxrl);
+  f("activation", c.activation, "relu, tanh or identity", kPaper);
+  f("init", c.init,
+    "kernel init, biases zero (lecun_normal: Flax's default); orthogonal, xavier_uniform, "
+    "torch_default or zeros", kPurejaxrl);
   f("projection", c.projection, "none (the baseline), fixed, trainable or gaussian", kPaper);
   f("k", c.k,
     "bottleneck dimension, the width of h = B^T z (2: the paper's k_min on Classic Control); "
