@@ -61,6 +61,7 @@ void validate(const RunConfig& c) {
 void validate(const NetworkConfig& c) {
   require(c.encoder_layers >= 1 && c.encoder_width >= 1,
           "encoder_layers and encoder_width must be >= 1");
+  require(c.conv_filters >= 1 && c.conv_kernel >= 1, "conv_filters and conv_kernel must be >= 1");
   require(c.head_hidden_layers >= 0 && c.head_width >= 1,
           "head_hidden_layers must be >= 0 and head_width >= 1");
   const bool orthonormal = c.projection == nn::ProjectionMode::kFixed ||

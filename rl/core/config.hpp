@@ -49,6 +49,8 @@ struct RunConfig {
 struct NetworkConfig {
   int encoder_layers = 2;            // Linear+activation layers of the MLP encoder
   int encoder_width = 128;           // D, the encoder feature dim
+  int conv_filters = 16;             // image observations: filters of the conv before the MLP
+  int conv_kernel = 3;               // its square kernel (stride 1, no padding)
   int head_hidden_layers = 0;        // hidden layers of each head
   int head_width = 64;               // their width (unused with 0 hidden layers)
   nn::Activation activation = nn::Activation::kReLU;  // relu or tanh
@@ -68,9 +70,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RunConfig, env, env_options, tot
                                                 num_envs, test_envs, num_evals, test_epsilon,
                                                 checkpoint_every_evals, threads)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(NetworkConfig, encoder_layers, encoder_width,
-                                                head_hidden_layers, head_width, activation, init,
-                                                projection, k, projection_init,
-                                                projection_layer_norm)
+                                                conv_filters, conv_kernel, head_hidden_layers,
+                                                head_width, activation, init, projection, k,
+                                                projection_init, projection_layer_norm)
 
 // Range checks; throw InputError naming the key, its value and what is accepted.
 void validate(const RunConfig& c);

@@ -59,13 +59,13 @@ TEST_CASE("the flat JSON form keeps every key name of earlier config.json files"
        {"env", "total_timesteps", "num_envs", "gamma", "lr", "lr_linear_decay", "buffer_size",
         "batch_size", "learning_starts", "training_interval", "target_update_interval", "tau",
         "epsilon_start", "epsilon_final", "epsilon_anneal_time", "encoder_layers",
-        "encoder_width", "head_hidden_layers", "head_width", "activation", "init", "projection",
+        "encoder_width", "conv_filters", "conv_kernel", "head_hidden_layers", "head_width", "activation", "init", "projection",
         "k", "projection_init", "projection_layer_norm", "loss", "max_grad_norm", "test_envs",
         "num_evals", "test_epsilon", "checkpoint_every_evals", "threads", "env_options"}) {
     CAPTURE(key);
     CHECK(j.contains(key));
   }
-  CHECK(j.size() == 33);
+  CHECK(j.size() == 35);
   CHECK(j.at("init") == "lecun_normal");
   CHECK(DqnExperiment::from_json(j).to_json() == j);
 }
