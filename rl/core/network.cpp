@@ -1,28 +1,51 @@
 #include "rl/core/network.hpp"
 
+#include "autograd/ops.hpp"
+
 namespace orthorl::rl {
 
 BottleneckNet::BottleneckNet(const envs::Space& observation_space, const NetworkConfig& c,
-                             const std::vector<Head>& head_specs, Rng& init_rng,
-                             Rng& projection_rng) {
+                             const std::vector<HeadSpec>& head_specs, Rng& init_rng,
+                             Rng& projection_rng, double encoder_gain) {
   const int k = c.bottleneck_width();
-  std::vector<int> sizes = {observation_space.numel()};
+  const std::vector<int>& s = observation_space.shape;
+  int encoder_in = observation_space.numel();
+  if (observation_space.kind == envs::Space::Kind::kBox && s.size() == 3) {
+    // An image (H, W, C): the conv first, its flattened output into the MLP.
+    height = s[0], width = s[1], channels = s[2];
+    const int kernel = c.conv_kernel;
+    if (kernel > height || kernel > width)
+      throw InputError("conv_kernel = " + std::to_string(kernel) + " for observations of shape (" +
+                       std::to_string(height) + "," + std::to_string(width) + "," +
+                       std::to_string(channels) + "); accepted: 1 <= conv_kernel <= " +
+                       std::to_string(std::min(height, width)));
+    conv = nn::Conv2d(channels, c.conv_filters, kernel, 1, 0, c.init, init_rng, encoder_gain);
+    encoder_in = c.conv_filters * (height - kernel + 1) * (width - kernel + 1);
+  }
+  std::vector<int> sizes = {encoder_in};
   for (int i = 0; i < c.encoder_layers; ++i) sizes.push_back(c.encoder_width);
-  encoder = nn::MLP(sizes, c.activation, c.init, init_rng, 1.0, true);
+  encoder = nn::MLP(sizes, c.activation, c.init, init_rng, encoder_gain, true);
   projection = nn::OrthoProjection(c.encoder_width, k, c.projection, c.projection_init,
                                    projection_rng, c.projection_layer_norm);
-  for (const Head& spec : head_specs) {
-    std::vector<int> s = {k};
-    for (int i = 0; i < c.head_hidden_layers; ++i) s.push_back(c.head_width);
-    s.push_back(spec.outputs);
-    head_names.push_back(spec.name);
-    heads.emplace_back(s, c.activation, c.init, init_rng);
+  for (const HeadSpec& spec : head_specs) {
+    std::vector<int> widths = {k};
+    for (int i = 0; i < c.head_hidden_layers; ++i) widths.push_back(c.head_width);
+    widths.push_back(spec.outputs);
+    heads.push_back({spec.name, nn::MLP(widths, c.activation, c.init, init_rng, spec.gain)});
   }
 }
 
 BottleneckNet::Features BottleneckNet::features(Tape<float>& t, Var obs) {
+  Var x = obs;
+  if (conv) {
+    // (N, H W C) -> (N, H, W, C) -> (N, C, H, W) -> conv, ReLU -> (N, F H' W').
+    const int n = t.value(obs).dim(0);
+    x = autograd::permute(t, autograd::reshape(t, x, Shape{n, height, width, channels}),
+                          {0, 3, 1, 2});
+    x = autograd::flatten(t, autograd::relu(t, conv->forward(t, x)));
+  }
   Features f;
-  f.z = encoder.forward(t, obs);
+  f.z = encoder.forward(t, x);
   f.h = projection.forward(t, f.z);
   return f;
 }
