@@ -1,0 +1,127 @@
+// PPO (Schulman et al. 2017) with the clipped surrogate, as the paper's MinAtar table and
+// CleanRL's ppo_atari.py run it, with the paper's bottleneck between the encoder and the two
+// heads (rl/core/network.hpp: CNN encoder for images, OrthoProjection, actor k -> |A| and
+// critic k -> 1 sharing h). One iteration: a rollout of num_steps in every training env
+// (actions sampled from the policy), GAE (rl/agents/gae.hpp), then update_epochs passes of
+// num_minibatches shuffled minibatches, each one gradient step. Evaluation takes the policy's
+// mode (argmax of the logits); logging, checkpoints and resume are the run's (rl/core/run.hpp).
+// A checkpoint falls between iterations, so no rollout is ever saved half-way.
+//
+// Differences from CleanRL, on purpose:
+// - A truncated episode bootstraps from V of its final observation (rl/agents/gae.hpp);
+//   CleanRL treats truncation as termination.
+//
+// Random streams of a run with seed s: Rng(s, kStreamInit) for weights, Rng(s,
+// kStreamProjection) for B, Rng(s, kStreamAgent) for actions and minibatch shuffles, training
+// env i from Rng(s, kStreamEnv + i).
+//
+// Metrics columns of its own: train_return_mean and train_episodes (training episodes finished
+// since the previous row); pg_loss, value_loss, entropy, approx_kl ((ratio - 1) - log ratio) and
+// clip_fraction (|ratio - 1| > clip_coef) as means over the minibatch updates since the previous
+// row; lr (now).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "envs/vector_env.hpp"
+#include "nn/optim.hpp"
+#include "rl/agents/ppo_config.hpp"
+#include "rl/core/agent.hpp"
+#include "rl/core/network.hpp"
+#include "rl/core/run.hpp"
+
+namespace orthorl::rl {
+
+// One minibatch of a rollout. M = minibatch rows, O = observation size.
+struct PpoBatch {
+  Tensor obs;               // (M, O)
+  std::vector<int> action;  // (M)
+  Tensor logprob;           // (M, 1) log pi_old(a | s)
+  Tensor advantage;         // (M, 1) as the loss uses it (normalised when norm_adv)
+  Tensor value;             // (M, 1) V_old(s)
+  Tensor ret;               // (M, 1) return target A + V_old
+};
+
+// The clipped PPO objective on logits (M, A) and values (M, 1) of a minibatch:
+//   ratio   = exp(log pi(a|s) - log pi_old(a|s))
+//   pg      = mean max(-A ratio, -A clip(ratio, 1 - c, 1 + c))                (eq. 7)
+//   value   = 0.5 mean max((V - R)^2, (V_old + clip(V - V_old, -c, c) - R)^2)  (clip_vloss)
+//             or 0.5 mean (V - R)^2
+//   entropy = mean_rows -sum_a pi log pi
+//   loss    = pg - ent_coef entropy + vf_coef value                            (eq. 9)
+// The batch's tensors are leaves without gradient; they must outlive the tape's use.
+struct PpoLoss {
+  Var loss, pg, value, entropy, log_ratio;  // log_ratio (M, 1)
+};
+template <typename T>
+PpoLoss ppo_loss(Tape<T>& t, Var logits, Var values, const TensorT<T>& old_logprob,
+                 const TensorT<T>& advantage, const TensorT<T>& old_value, const TensorT<T>& ret,
+                 std::span<const int> action, const PpoConfig& c);
+
+class PpoAgent : public Agent {
+ public:
+  PpoAgent(const PpoExperiment& c, uint64_t seed);
+  PpoAgent(const PpoAgent&) = delete;  // the parameter list points into its own network
+  PpoAgent& operator=(const PpoAgent&) = delete;
+
+  void start(uint64_t seed) override;
+  void iterate() override;
+  int64_t env_steps() const override { return env_steps_; }
+  void evaluation_policy(const Tensor& obs, PolicyStep& out) override;
+  void log(MetricsRow& row) override;
+  void archive(Archive& ar) override;
+
+  // One gradient step on a minibatch: forward, clipped losses, backward, clipping, Adam.
+  // Returns the loss before the step. What iterate() calls, and what benchmarks time.
+  double update(const PpoBatch& batch);
+
+  int64_t minibatch_rows() const { return rows_ / c_.algo.num_minibatches; }
+  int obs_size() const { return obs_size_; }
+  int num_actions() const { return num_actions_; }
+
+ private:
+  void rollout();
+  void advantages();
+  void gather_minibatch(std::span<const int> rows);
+  // The network on observations (R, O): logits (R, A), values (R, 1) and the features.
+  struct Outputs {
+    BottleneckNet::Features features;
+    Var logits, values;
+  };
+  Outputs policy(Tape<float>& t, const Tensor& obs);
+
+  const PpoExperiment c_;
+  envs::VectorEnv envs_;
+  const int obs_size_, num_actions_;
+  const int64_t rows_;         // T N, one rollout
+  const int64_t iterations_;   // of the whole run, for the lr schedule
+  Rng init_rng_, projection_rng_, rng_;
+  BottleneckNet net_;
+  std::vector<nn::Param*> params_;
+  nn::Adam adam_;
+
+  // The rollout, t-major (row t N + i is step t of env i); reused, so a steady-state iteration
+  // allocates nothing.
+  Tensor obs_;                          // (T N, O)
+  std::vector<int> actions_;            // (T N)
+  std::vector<float> logprobs_, values_, rewards_, final_values_, advantages_;
+  std::vector<uint8_t> terminated_, truncated_;
+  Tape<float> tape_, act_tape_, eval_tape_;
+  Tensor step_obs_, truncated_obs_;
+  std::vector<int> truncated_rows_, order_;
+  std::vector<double> probs_;
+  PpoBatch batch_;
+
+  // Counters, and the accumulators of the current metrics row.
+  int64_t env_steps_ = 0, iteration_ = 0;
+  double train_return_sum_ = 0, pg_sum_ = 0, value_sum_ = 0, entropy_sum_ = 0, kl_sum_ = 0,
+         clip_sum_ = 0;
+  int64_t train_episodes_ = 0, updates_ = 0;
+};
+
+// A PPO run: validates the config, prepares the run directory and trains (rl/core/run.hpp).
+TrainResult train_ppo(const PpoExperiment& config, uint64_t seed, const TrainOptions& options);
+
+}  // namespace orthorl::rl
