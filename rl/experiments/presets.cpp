@@ -1,6 +1,7 @@
 #include "rl/experiments/presets.hpp"
 
 #include "rl/agents/dqn.hpp"
+#include "rl/agents/ppo.hpp"
 #include "rl/core/overrides.hpp"
 #include "tensor/atomic_file.hpp"
 
@@ -14,17 +15,24 @@ nlohmann::json dqn_preset(const std::string& env) {
   return c.to_json();
 }
 
+// One agent's table entry: its typed config parsed from the flat one, validated, trained.
+template <typename Experiment, TrainResult (*Train)(const Experiment&, uint64_t, const TrainOptions&)>
+AgentEntry agent_entry(const char* name) {
+  return {name,
+          [](const nlohmann::json& flat) {
+            const Experiment c = Experiment::from_json(flat);
+            validate(c);
+            return c.to_json();
+          },
+          [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
+            return Train(Experiment::from_json(flat), seed, options);
+          }};
+}
+
 const std::vector<AgentEntry>& agents() {
   static const std::vector<AgentEntry> table = {
-      {"dqn",
-       [](const nlohmann::json& flat) {
-         const DqnExperiment c = DqnExperiment::from_json(flat);
-         validate(c);
-         return c.to_json();
-       },
-       [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
-         return train_dqn(DqnExperiment::from_json(flat), seed, options);
-       }},
+      agent_entry<DqnExperiment, train_dqn>("dqn"),
+      agent_entry<PpoExperiment, train_ppo>("ppo"),
   };
   return table;
 }
@@ -37,6 +45,13 @@ const std::vector<Preset>& presets() {
        dqn_preset("CartPole-v1")},
       {"acrobot-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
        dqn_preset("Acrobot-v1")},
+      // One preset for the five games (env=Breakout-MinAtar by default; the table has one column
+      // of values): MinAtar's default variant, sticky actions 0.1 and the minimal action set.
+      // Where the table is silent, CleanRL's ppo_atari.py (rl/agents/ppo_config.hpp).
+      {"minatar-ppo", "ppo",
+       "the paper's Appendix A, Table \"MinAtar PPO hyperparameters\"; CleanRL's ppo_atari.py "
+       "where it is silent",
+       ppo_defaults("Breakout-MinAtar").to_json()},
   };
   return table;
 }
