@@ -46,10 +46,14 @@ Var along(Tape<T>& t, Var x, int axis, const char* op, bool average) {
   n.backward = [](Tape<T>& t, Node<T>& n) {
     auto dx = t.grad({n.in[0]}).mat();
     const T scale = T(n.f[0]);
-    if (n.i[0] == 0) {
-      dx.rowwise() += n.grad.mat().row(0) * scale;
-    } else {
-      dx.colwise() += n.grad.mat().col(0) * scale;
+    // Row by row: a broadcast expression of Eigen's would build a temporary on the heap.
+    const auto g = n.grad.mat();
+    for (int r = 0; r < dx.rows(); ++r) {
+      if (n.i[0] == 0) {
+        dx.row(r) += g.row(0) * scale;
+      } else {
+        dx.row(r).array() += g(r, 0) * scale;
+      }
     }
   };
   return Var{t.size() - 1};
@@ -119,8 +123,11 @@ Var softmax(Tape<T>& t, Var x) {
   Node<T>& n = t.push("softmax", {x});
   n.value.resize(v.shape());
   auto y = n.value.mat();
-  y = (v.mat().colwise() - v.mat().rowwise().maxCoeff()).array().exp().matrix();
-  y.array().colwise() /= y.array().rowwise().sum();
+  // Row by row, so that no row-max vector is built on the heap.
+  for (int r = 0; r < y.rows(); ++r) {
+    y.row(r) = (v.mat().row(r).array() - v.mat().row(r).maxCoeff()).exp().matrix();
+    y.row(r) /= y.row(r).sum();
+  }
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const auto y = n.value.mat().array();
     const auto g = n.grad.mat().array();
@@ -140,8 +147,11 @@ Var log_softmax(Tape<T>& t, Var x) {
   Node<T>& n = t.push("log_softmax", {x});
   n.value.resize(v.shape());
   auto y = n.value.mat();
-  y = v.mat().colwise() - v.mat().rowwise().maxCoeff();
-  for (int r = 0; r < y.rows(); ++r) y.row(r).array() -= std::log(y.row(r).array().exp().sum());
+  // Row by row, so that no row-max vector is built on the heap.
+  for (int r = 0; r < y.rows(); ++r) {
+    y.row(r).array() = v.mat().row(r).array() - v.mat().row(r).maxCoeff();
+    y.row(r).array() -= std::log(y.row(r).array().exp().sum());
+  }
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const auto y = n.value.mat().array();
     const auto g = n.grad.mat().array();

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "rl/agents/dqn.hpp"
+#include "rl/agents/ppo.hpp"
 
 namespace {
 
@@ -230,6 +231,35 @@ TEST_CASE("a steady-state training iteration (act, store, learn, sync) allocates
     AllocationCount count;
     // 1000 env steps: 100 gradient steps, two target syncs, and many episode ends.
     while (agent.env_steps() < 3000) agent.iterate();
+    news = count.new_calls();
+    mallocs = count.malloc_calls();
+  }
+  CHECK(news == 0);
+  CHECK(mallocs == 0);
+}
+
+TEST_CASE("a steady-state PPO iteration (rollout, GAE, every minibatch update) allocates nothing") {
+  orthorl::rl::PpoExperiment c = orthorl::rl::ppo_defaults("Breakout-MinAtar");
+  c.run.num_envs = 8;
+  c.algo.num_steps = 32;
+  c.algo.num_minibatches = 4;
+  c.network.encoder_width = 64;
+  orthorl::rl::PpoAgent agent(c, 5);
+  agent.start(5);
+  long first = 0;
+  {
+    AllocationCount count;  // the first iteration grows every buffer (so the count can fail)
+    agent.iterate();
+    first = count.malloc_calls() + count.new_calls();
+  }
+  CHECK(first > 0);
+  for (int i = 0; i < 3; ++i) agent.iterate();
+  long news = 0, mallocs = 0;
+  {
+    AllocationCount count;
+    // Two iterations: 512 env steps with many episode ends, 32 minibatch updates.
+    agent.iterate();
+    agent.iterate();
     news = count.new_calls();
     mallocs = count.malloc_calls();
   }
