@@ -100,6 +100,7 @@ PpoAgent::PpoAgent(const PpoExperiment& c, uint64_t seed)
   terminated_.resize(size_t(rows_));
   truncated_.resize(size_t(rows_));
   order_.resize(size_t(rows_));
+  truncated_rows_.reserve(size_t(n));
   probs_.resize(size_t(num_actions_));
   step_obs_.resize(Shape{n, obs_size_});
 }

@@ -133,6 +133,29 @@ TEST_CASE("a stopped and resumed PPO run ends bit-identical to an uninterrupted 
   CHECK(state_without_wall(full) == state_without_wall(cut));
 }
 
+TEST_CASE("PPO on Breakout-MinAtar with a small budget scores far above the random policy") {
+  // 16 envs x 32 steps, 40 iterations, D = 64; the rest is the minatar-ppo preset.
+  PpoExperiment c = ppo_defaults("Breakout-MinAtar");
+  c.run.num_envs = 16;
+  c.algo.num_steps = 32;
+  c.algo.num_minibatches = 4;
+  c.network.encoder_width = 64;
+  c.network.k = 3;
+  c.run.total_timesteps = 20480;
+  c.run.num_evals = 2;
+  c.run.test_envs = 32;
+  const TrainResult r = train_ppo(c, 0, {});
+  REQUIRE(r.status == "finished");
+  // A uniform-random policy averages 0.38 on Breakout-MinAtar (sticky 0.1, minimal actions;
+  // tests/data/minatar_random_policy_reference.json), standard deviation 0.65.
+  const auto& last = r.metrics.back();
+  double train_return = 0;
+  for (size_t i = 0; i < r.columns.size(); ++i)
+    if (r.columns[i] == "train_return_mean") train_return = last[i];
+  CHECK(train_return > 1.2);
+  CHECK(r.final_eval_return > 1.5);
+}
+
 TEST_CASE("minatar-ppo is registered: train, sweep and report find its agent") {
   const Preset& p = find_preset("minatar-ppo");
   CHECK(p.agent == "ppo");
