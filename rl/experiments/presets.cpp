@@ -15,6 +15,13 @@ nlohmann::json dqn_preset(const std::string& env) {
   return c.to_json();
 }
 
+Preset ppo_preset(const char* name, const std::string& env) {
+  return {name, "ppo",
+          "the paper's Appendix A, Table \"MinAtar PPO hyperparameters\"; CleanRL's ppo_atari.py "
+          "where it is silent",
+          ppo_defaults(env).to_json()};
+}
+
 // One agent's table entry: its typed config parsed from the flat one, validated, trained.
 template <typename Experiment, TrainResult (*Train)(const Experiment&, uint64_t, const TrainOptions&)>
 AgentEntry agent_entry(const char* name) {
@@ -45,13 +52,16 @@ const std::vector<Preset>& presets() {
        dqn_preset("CartPole-v1")},
       {"acrobot-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
        dqn_preset("Acrobot-v1")},
-      // One preset for the five games (env=Breakout-MinAtar by default; the table has one column
-      // of values): MinAtar's default variant, sticky actions 0.1 and the minimal action set.
+      // The table has one set of values for the five games: minatar-ppo is Breakout (another
+      // game with env=...), and one preset per game names its env for sweeps, whose grid is
+      // preset x k x seed. MinAtar's default variant: sticky actions 0.1, minimal action set.
       // Where the table is silent, CleanRL's ppo_atari.py (rl/agents/ppo_config.hpp).
-      {"minatar-ppo", "ppo",
-       "the paper's Appendix A, Table \"MinAtar PPO hyperparameters\"; CleanRL's ppo_atari.py "
-       "where it is silent",
-       ppo_defaults("Breakout-MinAtar").to_json()},
+      ppo_preset("minatar-ppo", "Breakout-MinAtar"),
+      ppo_preset("breakout-ppo", "Breakout-MinAtar"),
+      ppo_preset("spaceinvaders-ppo", "SpaceInvaders-MinAtar"),
+      ppo_preset("freeway-ppo", "Freeway-MinAtar"),
+      ppo_preset("asterix-ppo", "Asterix-MinAtar"),
+      ppo_preset("seaquest-ppo", "Seaquest-MinAtar"),
   };
   return table;
 }

@@ -164,6 +164,8 @@ TEST_CASE("minatar-ppo is registered: train, sweep and report find its agent") {
   CHECK(p.config.at("num_envs") == 64);
   CHECK(p.config.at("num_steps") == 128);
   CHECK(p.config.at("lr") == 5e-3);
+  CHECK(find_preset("freeway-ppo").config.at("env") == "Freeway-MinAtar");
+  CHECK(find_preset("seaquest-ppo").agent == "ppo");
   const ResolvedConfig r = resolve_config({"minatar-ppo", "", {"env=Freeway-MinAtar", "k=3"}});
   CHECK(r.agent == "ppo");
   CHECK(r.config.at("env") == "Freeway-MinAtar");
