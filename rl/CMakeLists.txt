@@ -4,7 +4,7 @@ add_library(orthorl_rl
   core/build_info.cpp core/config.cpp core/effective_rank.cpp core/evaluator.cpp
   core/network.cpp core/overrides.cpp core/run.cpp core/run_lock.cpp core/run_writer.cpp
   core/signals.cpp
-  agents/dqn.cpp agents/dqn_config.cpp agents/replay_buffer.cpp agents/gae.cpp
+  agents/dqn.cpp agents/dqn_config.cpp agents/replay_buffer.cpp agents/returns.cpp
   agents/ppo.cpp agents/ppo_config.cpp
   experiments/presets.cpp experiments/report.cpp experiments/statistics.cpp experiments/sweep.cpp)
 add_library(orthorl::rl ALIAS orthorl_rl)

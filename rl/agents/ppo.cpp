@@ -6,7 +6,7 @@
 #include <numeric>
 
 #include "autograd/ops.hpp"
-#include "rl/agents/gae.hpp"
+#include "rl/agents/returns.hpp"
 
 namespace orthorl::rl {
 

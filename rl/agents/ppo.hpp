@@ -2,13 +2,13 @@
 // CleanRL's ppo_atari.py run it, with the paper's bottleneck between the encoder and the two
 // heads (rl/core/network.hpp: CNN encoder for images, OrthoProjection, actor k -> |A| and
 // critic k -> 1 sharing h). One iteration: a rollout of num_steps in every training env
-// (actions sampled from the policy), GAE (rl/agents/gae.hpp), then update_epochs passes of
+// (actions sampled from the policy), GAE (rl/agents/returns.hpp), then update_epochs passes of
 // num_minibatches shuffled minibatches, each one gradient step. Evaluation takes the policy's
 // mode (argmax of the logits); logging, checkpoints and resume are the run's (rl/core/run.hpp).
 // A checkpoint falls between iterations, so no rollout is ever saved half-way.
 //
 // Differences from CleanRL, on purpose:
-// - A truncated episode bootstraps from V of its final observation (rl/agents/gae.hpp);
+// - A truncated episode bootstraps from V of its final observation (rl/agents/returns.hpp);
 //   CleanRL treats truncation as termination.
 //
 // Random streams of a run with seed s: Rng(s, kStreamInit) for weights, Rng(s,
