@@ -1,5 +1,7 @@
 #include "rl/core/network.hpp"
 
+#include <algorithm>
+
 #include "autograd/ops.hpp"
 
 namespace orthorl::rl {
