@@ -34,9 +34,10 @@ void from_json(const nlohmann::json& j, ProjectionInit& i);
 namespace orthorl::rl {
 
 // Where a key's default comes from, as `train --help` says: the paper's appendix table,
-// purejaxrl (which the paper's DQN follows), or our choice where both are silent.
-enum class KeySource { kPaper, kPurejaxrl, kOurs };
-std::string to_string(KeySource s);  // "paper", "purejaxrl", "ours"
+// purejaxrl (which the paper's DQN follows), CleanRL (where the PPO table is silent), or our
+// choice where all are silent.
+enum class KeySource { kPaper, kPurejaxrl, kCleanRL, kOurs };
+std::string to_string(KeySource s);  // "paper", "purejaxrl", "cleanrl", "ours"
 
 // One key of a flat config: its name, one line on what it means, where its default comes from.
 struct KeyDoc {
@@ -85,6 +86,8 @@ void for_each_key(C& c, F&& f) {
 struct NetworkConfig {
   int encoder_layers = 2;
   int encoder_width = 128;
+  int conv_filters = 16;
+  int conv_kernel = 3;
   int head_hidden_layers = 0;
   int head_width = 64;
   nn::Activation activation = nn::Activation::kReLU;
@@ -107,6 +110,9 @@ void for_each_key(C& c, F&& f) {
   f("encoder_layers", c.encoder_layers,
     "Linear+activation layers of the MLP encoder (the table says \"Linear\")", kOurs);
   f("encoder_width", c.encoder_width, "D, the encoder feature dim (the width of z)", kPaper);
+  f("conv_filters", c.conv_filters,
+    "image observations: filters of the conv before the MLP encoder", kPaper);
+  f("conv_kernel", c.conv_kernel, "its square kernel size (stride 1, no padding)", kPaper);
   f("head_hidden_layers", c.head_hidden_layers,
     "hidden layers of each head (0: one Linear k -> |A|)", kPaper);
   f("head_width", c.head_width,

@@ -1,6 +1,7 @@
 #include "rl/experiments/presets.hpp"
 
 #include "rl/agents/dqn.hpp"
+#include "rl/agents/ppo.hpp"
 #include "rl/core/overrides.hpp"
 #include "tensor/atomic_file.hpp"
 
@@ -14,21 +15,37 @@ nlohmann::json dqn_preset(const std::string& env) {
   return c.to_json();
 }
 
+Preset ppo_preset(const char* name, const std::string& env) {
+  return {name, "ppo",
+          "the paper's Appendix A, Table \"MinAtar PPO hyperparameters\"; CleanRL's ppo_atari.py "
+          "where it is silent",
+          ppo_defaults(env).to_json()};
+}
+
+// One agent's table entry: its typed config parsed from the flat one, validated, trained; its
+// keys' docs and its can-never-learn warnings.
+template <typename Experiment,
+          TrainResult (*Train)(const Experiment&, uint64_t, const TrainOptions&)>
+AgentEntry agent_entry(const char* name) {
+  return {name,
+          [](const nlohmann::json& flat) {
+            const Experiment c = Experiment::from_json(flat);
+            validate(c);
+            return c.to_json();
+          },
+          [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
+            return Train(Experiment::from_json(flat), seed, options);
+          },
+          Experiment::key_docs,
+          [](const nlohmann::json& flat) {
+            return learning_warnings(Experiment::from_json(flat));
+          }};
+}
+
 const std::vector<AgentEntry>& agents() {
   static const std::vector<AgentEntry> table = {
-      {"dqn",
-       [](const nlohmann::json& flat) {
-         const DqnExperiment c = DqnExperiment::from_json(flat);
-         validate(c);
-         return c.to_json();
-       },
-       [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
-         return train_dqn(DqnExperiment::from_json(flat), seed, options);
-       },
-       DqnExperiment::key_docs,
-       [](const nlohmann::json& flat) {
-         return learning_warnings(DqnExperiment::from_json(flat));
-       }},
+      agent_entry<DqnExperiment, train_dqn>("dqn"),
+      agent_entry<PpoExperiment, train_ppo>("ppo"),
   };
   return table;
 }
@@ -41,6 +58,16 @@ const std::vector<Preset>& presets() {
        dqn_preset("CartPole-v1")},
       {"acrobot-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
        dqn_preset("Acrobot-v1")},
+      // The table has one set of values for the five games: minatar-ppo is Breakout (another
+      // game with env=...), and one preset per game names its env for sweeps, whose grid is
+      // preset x k x seed. MinAtar's default variant: sticky actions 0.1, minimal action set.
+      // Where the table is silent, CleanRL's ppo_atari.py (rl/agents/ppo_config.hpp).
+      ppo_preset("minatar-ppo", "Breakout-MinAtar"),
+      ppo_preset("breakout-ppo", "Breakout-MinAtar"),
+      ppo_preset("spaceinvaders-ppo", "SpaceInvaders-MinAtar"),
+      ppo_preset("freeway-ppo", "Freeway-MinAtar"),
+      ppo_preset("asterix-ppo", "Asterix-MinAtar"),
+      ppo_preset("seaquest-ppo", "Seaquest-MinAtar"),
   };
   return table;
 }
