@@ -118,7 +118,7 @@ void run_stats(StatsArgs a) {
   std::printf("%s\n", j.dump().c_str());
 }
 
-// env check: the checker's results, exit status 1 if any fails.
+// env check: the checker's results, exit status 1 if any fails; a skipped check says why.
 struct CheckArgs {
   EnvArgs env;
   uint64_t seed = 123;
@@ -130,15 +130,23 @@ void run_check(const CheckArgs& c) {
   envs::CheckOptions opt;
   opt.seed = c.seed;
   const std::vector<envs::CheckResult> results = envs::check_env(*env, opt);
-  int failed = 0;
+  int failed = 0, skipped = 0;
   for (const envs::CheckResult& r : results) {
-    std::printf("%-5s %s: %s\n", r.ok ? "ok" : "FAIL", r.name.c_str(), r.detail.c_str());
+    const char* status = !r.ok ? "FAIL" : r.skipped ? "skip" : "ok";
+    std::printf("%-5s %s: %s\n", status, r.name.c_str(), r.detail.c_str());
     failed += !r.ok;
+    skipped += r.skipped;
   }
+  const size_t ran = results.size() - size_t(skipped);
   if (failed > 0)
-    throw std::runtime_error(a.id + ": " + std::to_string(failed) + " of " +
-                             std::to_string(results.size()) + " checks failed");
-  std::printf("%s: all %zu checks passed\n", a.id.c_str(), results.size());
+    throw std::runtime_error(a.id + ": " + std::to_string(failed) + " of " + std::to_string(ran) +
+                             " checks failed");
+  if (skipped > 0) {
+    std::printf("%s: all %zu checks that apply passed; %d skipped (see above)\n", a.id.c_str(),
+                ran, skipped);
+  } else {
+    std::printf("%s: all %zu checks passed\n", a.id.c_str(), ran);
+  }
 }
 
 // The terminal in raw mode (no echo, no line buffering) for as long as this lives.
@@ -261,15 +269,17 @@ void run_play(const PlayArgs& p) {
 }  // namespace
 
 void add_env_command(CLI::App& app) {
-  CLI::App* env = app.add_subcommand("env", "list, trace, measure, play and check environments");
+  CLI::App* env = app.add_subcommand("env", "list, trace, stats, play and check environments");
   env->require_subcommand(1);
 
   env->add_subcommand("list", "the registered ids with their spaces")->callback(run_list);
 
   auto trace = std::make_shared<TraceArgs>();
-  CLI::App* tr = env->add_subcommand("trace", "reset, set the state, step; one JSON line per step");
+  CLI::App* tr = env->add_subcommand(
+      "trace", "one JSON line for reset(seed) (t = 0), then one per step; --state applies after it");
   add_env_args(tr, trace->env);
-  tr->add_option("--state", trace->state, "internal state v1,v2,... (classic control)")
+  tr->add_option("--state", trace->state,
+                 "internal state v1,v2,... set after the reset row (classic control)")
       ->delimiter(',');
   tr->add_option("--actions", trace->actions,
                  "actions a1,a2,...: indices, or a Box action's floats one action after another")

@@ -21,6 +21,7 @@ constexpr int kRoundTripWarmup = 5;  // steps before the state is saved
 struct Outcome {
   bool ok = false;
   std::string detail;
+  bool skipped = false;
 };
 
 // Everything a run of steps produced, compared byte for byte.
@@ -276,7 +277,9 @@ Outcome check_state_round_trip(Env& env, const CheckOptions& opt) {
     saved = env.state();
   } catch (const std::invalid_argument&) {
     res.ok = true;
-    res.detail = "skipped: the env does not expose its state";
+    res.skipped = true;
+    res.detail = env.id() + " does not expose its internal state (Env::state(), which classic "
+                 "control implements), so there is no state to save, set and replay";
     return res;
   }
   // Record a stretch of steps from a saved state.
@@ -351,7 +354,8 @@ Outcome check_render(Env& env, const CheckOptions& opt) {
 std::vector<CheckResult> check_env(Env& env, const CheckOptions& opt) {
   // Later checks step the env, so they run only on well-formed spaces; a throwing check fails.
   const Outcome spaces = check_spaces(env);
-  std::vector<CheckResult> out = {{"the spaces are well formed", spaces.ok, spaces.detail}};
+  std::vector<CheckResult> out = {
+      {"the spaces are well formed", spaces.ok, spaces.detail, spaces.skipped}};
   if (!spaces.ok) return out;
   using Check = Outcome (*)(Env&, const CheckOptions&);
   const std::pair<const char*, Check> checks[] = {
@@ -366,7 +370,7 @@ std::vector<CheckResult> check_env(Env& env, const CheckOptions& opt) {
   for (const auto& [name, check] : checks) {
     try {
       const Outcome o = check(env, opt);
-      out.push_back({name, o.ok, o.detail});
+      out.push_back({name, o.ok, o.detail, o.skipped});
     } catch (const std::exception& e) {
       out.push_back({name, false, std::string("threw: ") + e.what()});
     }

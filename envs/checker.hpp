@@ -12,7 +12,8 @@
 //                                                   invalid_argument (a Box action outside the
 //                                                   bounds is the env's to refuse or clip)
 //   "a step after the end of an episode is refused" step() of an ended episode throws logic_error
-//   "the state round-trips and bad states are refused" (skipped when state() is not exposed)
+//   "the state round-trips and bad states are refused" (skipped, with the reason, when the env
+//                                                   does not expose state(): MinAtar's games)
 //   "render gives a picture"                        non-empty after reset and after a step
 // Episodes that end during a check are reset without a seed. Before each seeded run the env is
 // primed with a fixed action (index 0, or a Box's lower bounds) for a few steps, so that state an
@@ -33,8 +34,9 @@ namespace orthorl::envs {
 
 struct CheckResult {
   std::string name;    // the property checked, as a sentence
-  bool ok = false;     // whether it holds
-  std::string detail;  // what was checked, or the first failure found
+  bool ok = false;       // whether it holds (true for a skipped check: nothing failed)
+  std::string detail;    // what was checked, the first failure found, or why it was skipped
+  bool skipped = false;  // the env lacks what the check needs, so nothing was checked
 };
 
 struct CheckOptions {

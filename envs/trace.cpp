@@ -39,7 +39,6 @@ std::vector<TraceStep> run(Env& env, std::span<const double> state, size_t count
                            const ActionOf& action_of, uint64_t seed) {
   std::vector<float> obs(env.observation_space().numel());
   env.reset(seed, obs);
-  if (!state.empty()) env.set_state(state);
   // Whether the env exposes its state decides the "state" field once.
   bool exposes_state = true;
   try {
@@ -47,11 +46,15 @@ std::vector<TraceStep> run(Env& env, std::span<const double> state, size_t count
   } catch (const std::invalid_argument&) {
     exposes_state = false;
   }
-  // Step until the actions run out or the episode ends.
-  std::vector<TraceStep> steps;
+  // Row 0: the reset, before a given state replaces the reset's.
+  std::vector<TraceStep> steps(1);
+  if (exposes_state) steps[0].state = env.state();
+  steps[0].obs = obs;
+  if (!state.empty()) env.set_state(state);
+  // One row per step until the actions run out or the episode ends.
   for (size_t t = 0; t < count; ++t) {
     TraceStep s;
-    s.t = int(t);
+    s.t = int(t + 1);
     s.result = env.step(action_of(t), obs);
     if (exposes_state) s.state = env.state();
     s.obs = obs;

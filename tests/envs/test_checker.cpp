@@ -46,8 +46,14 @@ TEST_CASE("the env checker runs its eight named checks and a sound env passes th
     CHECK_MESSAGE(results[i].ok, results[i].name << ": " << results[i].detail);
   }
   CHECK(orthorl::envs::all_ok(results));
-  CHECK(find(results, "the state round-trips and bad states are refused").detail ==
-        "skipped: the env does not expose its state");
+  // The one check it cannot run is skipped, and says why.
+  const CheckResult state = find(results, "the state round-trips and bad states are refused");
+  CHECK(state.skipped);
+  CHECK(state.detail == "Countdown does not expose its internal state (Env::state(), which "
+                        "classic control implements), so there is no state to save, set and "
+                        "replay");
+  for (const CheckResult& r : results)
+    if (r.name != state.name) CHECK_FALSE(r.skipped);
 }
 
 TEST_CASE("the env checker catches an env that ignores its seed") {

@@ -1,0 +1,66 @@
+// Runs the orthorl binary under test (ORTHORL_BINARY) as a user would, with its stdout and stderr
+// kept apart: what a CLI test of one command needs.
+#pragma once
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tensor/atomic_file.hpp"
+
+extern char** environ;
+
+namespace orthorl::testing {
+
+struct Output {
+  int status = -1;     // the exit status, or 128 + the signal that killed it
+  std::string out;     // stdout
+  std::string err;     // stderr
+};
+
+// orthorl args..., stdin from /dev/null; its output goes through files in the temp directory.
+inline Output run_binary(const std::vector<std::string>& args) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string out = (dir / "orthorl_cli_stdout").string();
+  const std::string err = (dir / "orthorl_cli_stderr").string();
+  std::vector<std::string> all = {ORTHORL_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  Output o;
+  const int spawned = posix_spawn(&pid, all[0].c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (spawned != 0) return o;
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  o.out = read_file(out);
+  o.err = read_file(err);
+  return o;
+}
+
+// The lines of a text, without their newlines.
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start < text.size()) {
+    const size_t end = text.find('\n', start);
+    out.push_back(text.substr(start, end == std::string::npos ? end : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+}  // namespace orthorl::testing

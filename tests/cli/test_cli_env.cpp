@@ -1,0 +1,57 @@
+// `orthorl env` as a user runs it: help, trace and check.
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "binary.hpp"
+
+using orthorl::testing::lines;
+using orthorl::testing::run_binary;
+
+TEST_CASE("env --help names the subcommands that exist") {
+  const auto o = run_binary({"env", "--help"});
+  CHECK(o.status == 0);
+  for (const char* sub : {"list", "trace", "stats", "play", "check"})
+    CHECK_MESSAGE(o.out.find(sub) != std::string::npos, sub);
+  CHECK(o.out.find("measure") == std::string::npos);
+}
+
+TEST_CASE("env trace starts with the reset observation at t = 0, then one row per step") {
+  const auto o = run_binary({"env", "trace", "--env", "CartPole-v1", "--actions", "1,0", "--seed",
+                             "5"});
+  REQUIRE(o.status == 0);
+  const auto rows = lines(o.out);
+  REQUIRE(rows.size() == 3);
+  const nlohmann::json reset = nlohmann::json::parse(rows[0]);
+  CHECK(reset["t"] == 0);
+  CHECK(reset["reward"] == 0.0);
+  CHECK(reset["terminated"] == false);
+  CHECK(reset["truncated"] == false);
+  // CartPole's observation is its state in float32: the reset row's obs is reset(5)'s state.
+  REQUIRE(reset["obs"].size() == 4);
+  for (int i = 0; i < 4; ++i)
+    CHECK(reset["obs"][i].get<double>() == double(float(reset["state"][i].get<double>())));
+  CHECK(nlohmann::json::parse(rows[1])["t"] == 1);
+  CHECK(nlohmann::json::parse(rows[2])["t"] == 2);
+  CHECK(nlohmann::json::parse(rows[1])["reward"] == 1.0);
+}
+
+TEST_CASE("env check says which check it skipped and why") {
+  const auto o = run_binary({"env", "check", "--env", "Breakout-MinAtar"});
+  REQUIRE(o.status == 0);
+  const auto rows = lines(o.out);
+  int skipped = 0;
+  for (const std::string& row : rows)
+    if (row.rfind("skip ", 0) == 0) {
+      ++skipped;
+      CHECK(row.find("the state round-trips") != std::string::npos);
+      CHECK(row.find("Breakout-MinAtar does not expose its internal state") != std::string::npos);
+    }
+  CHECK(skipped == 1);
+  REQUIRE(!rows.empty());
+  CHECK(rows.back() == "Breakout-MinAtar: all 7 checks that apply passed; 1 skipped (see above)");
+  // A classic control env runs all eight.
+  const auto cp = run_binary({"env", "check", "--env", "CartPole-v1"});
+  CHECK(cp.status == 0);
+  CHECK(lines(cp.out).back() == "CartPole-v1: all 8 checks passed");
+}
