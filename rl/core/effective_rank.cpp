@@ -54,9 +54,18 @@ EffectiveRank effective_rank(const Eigen::Ref<const MatrixRM<T>>& x, int k, doub
   // Singular values, descending: the square roots of the eigenvalues of the smaller Gram matrix
   // (d x d, or N x N when N < d), which the self-adjoint solver finds robustly at any size and
   // in O(N d^2). (Eigen 3.4's BDCSVD indexes out of range in its deflation step on some inputs.)
-  const linalg::Mat<double> gram = c.rows() >= c.cols()
-                                       ? linalg::Mat<double>(c.transpose() * c)
-                                       : linalg::Mat<double>(c * c.transpose());
+  // The Gram matrix is a symmetric rank update of its lower triangle, mirrored: half the
+  // multiply-adds of a general product, since at the baseline's width (d = 128) it is most of
+  // an evaluation's diagnostics.
+  const bool tall = c.rows() >= c.cols();
+  const Eigen::Index m = tall ? c.cols() : c.rows();
+  linalg::Mat<double> lower = linalg::Mat<double>::Zero(m, m);
+  if (tall) {
+    lower.selfadjointView<Eigen::Lower>().rankUpdate(c.transpose());
+  } else {
+    lower.selfadjointView<Eigen::Lower>().rankUpdate(c);
+  }
+  const linalg::Mat<double> gram = lower.selfadjointView<Eigen::Lower>();
   const linalg::Vec<double> lambda = linalg::sym_eigenvalues<double>(gram);  // ascending
   std::vector<double> sigma(size_t(lambda.size()));
   for (Eigen::Index i = 0; i < lambda.size(); ++i)
