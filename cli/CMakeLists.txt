@@ -5,6 +5,7 @@ add_executable(orthorl
   cmd_sweep.cpp
   cmd_report.cpp
   cmd_demo.cpp
+  cmd_eval.cpp
   cmd_theory.cpp)
 target_include_directories(orthorl PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(orthorl PRIVATE orthorl::rl orthorl::envs orthorl::theory CLI11::CLI11 nlohmann_json::nlohmann_json)

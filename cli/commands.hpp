@@ -16,6 +16,7 @@ void add_train_command(CLI::App& app);   // cmd_train.cpp
 void add_sweep_command(CLI::App& app);   // cmd_sweep.cpp
 void add_report_command(CLI::App& app);  // cmd_report.cpp
 void add_demo_command(CLI::App& app);    // cmd_demo.cpp
+void add_eval_command(CLI::App& app);    // cmd_eval.cpp
 // The report of a sweep directory, as `orthorl report` makes it (table and k_min printed, files
 // written, plots unless plots = false); the demo ends with it.
 void report_sweep(const std::string& sweep, int resamples, bool plots);  // cmd_report.cpp

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   orthorl::cli::add_sweep_command(app);
   orthorl::cli::add_report_command(app);
   orthorl::cli::add_demo_command(app);
+  orthorl::cli::add_eval_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

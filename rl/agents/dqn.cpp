@@ -189,4 +189,10 @@ TrainResult train_dqn(const DqnExperiment& c, uint64_t seed, const TrainOptions&
   return run.train(agent);
 }
 
+nlohmann::json evaluate_dqn(const DqnExperiment& c, uint64_t seed, const EvalRequest& request) {
+  validate(c);
+  DqnAgent agent(c, seed);
+  return evaluate_run({"dqn", c.to_json(), seed, c.run, c.network}, agent, request);
+}
+
 }  // namespace orthorl::rl

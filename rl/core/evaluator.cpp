@@ -15,12 +15,12 @@ envs::VectorEnv::Factory env_factory(const RunConfig& c) {
 Evaluator::Evaluator(const RunConfig& c)
     : envs_(c.test_envs, env_factory(c), c.threads), test_epsilon_(c.test_epsilon) {}
 
-Evaluation Evaluator::run(uint64_t evaluation_index, const Policy& policy) {
+Evaluation Evaluator::run_seeded(uint64_t seed, const Policy& policy) {
   const int e = envs_.num_envs(), o = envs_.obs_size();
   const bool discrete = envs_.action_space().kind == envs::Space::Kind::kDiscrete;
   const int num_actions = envs_.action_space().n;
-  envs_.reset(kEvalSeed + evaluation_index);
-  Rng rng(kEvalSeed + evaluation_index, Rng::kStreamAgent);
+  envs_.reset(seed);
+  Rng rng(seed, Rng::kStreamAgent);
   Evaluation out;
   out.returns.assign(e, 0.0);
   out.lengths.assign(e, 0);

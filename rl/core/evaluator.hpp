@@ -51,7 +51,12 @@ class Evaluator {
   using Policy = std::function<void(const Tensor& obs, PolicyStep& out)>;  // obs (E, O)
 
   explicit Evaluator(const RunConfig& c);
-  Evaluation run(uint64_t evaluation_index, const Policy& policy);
+  // Evaluation number evaluation_index of a run: run_seeded(kEvalSeed + evaluation_index).
+  Evaluation run(uint64_t evaluation_index, const Policy& policy) {
+    return run_seeded(kEvalSeed + evaluation_index, policy);
+  }
+  // The E episodes from reset(seed), and Rng(seed, Rng::kStreamAgent) for test_epsilon.
+  Evaluation run_seeded(uint64_t seed, const Policy& policy);
 
  private:
   envs::VectorEnv envs_;

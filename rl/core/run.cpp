@@ -1,5 +1,6 @@
 #include "rl/core/run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -159,6 +160,11 @@ void Run::save_checkpoint(Agent& agent) {
   ar.save(checkpoint_path());
 }
 
+int64_t Run::restore(Agent& agent) {
+  load_checkpoint(agent);
+  return evals_done_;
+}
+
 void Run::load_checkpoint(Agent& agent) {
   Archive ar = Archive::load(checkpoint_path());
   std::string config;
@@ -172,6 +178,54 @@ void Run::load_checkpoint(Agent& agent) {
   ar("agent", agent);
   ar.expect_end();
   resumed_steps_ = agent.env_steps();
+}
+
+nlohmann::json evaluate_run(const RunSpec& spec, Agent& agent, const EvalRequest& request) {
+  const std::string checkpoint = request.run_dir + "/checkpoint/state.ckpt";
+  if (!fs::exists(checkpoint))
+    throw InputError(request.run_dir + " holds no checkpoint (" + checkpoint + "): the run "
+                     "never reached its first one; train it further with --resume");
+  if (request.episodes < 0 || request.episodes > 100'000)
+    throw InputError("--episodes " + std::to_string(request.episodes) +
+                     "; accepted: an integer in [1, 100000]");
+  // The agent as the checkpoint left it, and the episodes of the run's last evaluation.
+  int64_t evals_done = 0;
+  {
+    Run run(spec, TrainOptions{request.run_dir, /*resume=*/true});
+    evals_done = run.restore(agent);
+  }
+  const uint64_t seed = request.seed.value_or(kEvalSeed + uint64_t(std::max<int64_t>(0, evals_done - 1)));
+  RunConfig config = spec.run;
+  if (request.episodes > 0) config.test_envs = request.episodes;
+  Evaluator evaluator(config);
+  const Evaluation e = evaluator.run_seeded(seed, [&](const Tensor& obs, PolicyStep& out) {
+    agent.evaluation_policy(obs, out);
+  });
+  // The same figures as a metrics row, and every episode.
+  double mean = 0, sq = 0;
+  for (double r : e.returns) mean += r;
+  mean /= double(e.returns.size());
+  for (double r : e.returns) sq += (r - mean) * (r - mean);
+  const FeatureDiagnostics d = diagnose(e);
+  const std::string projection = nn::to_string(spec.network.projection);
+  return {{"run", request.run_dir},
+          {"algorithm", spec.algorithm},
+          {"env", spec.run.env},
+          {"variant", variant_name(projection, spec.network.bottleneck_width())},
+          {"seed", spec.seed},
+          {"env_steps", agent.env_steps()},
+          {"eval_seed", seed},
+          {"episodes", e.returns.size()},
+          {"return_mean", mean},
+          {"return_std", std::sqrt(sq / double(e.returns.size()))},
+          {"return_min", *std::min_element(e.returns.begin(), e.returns.end())},
+          {"return_max", *std::max_element(e.returns.begin(), e.returns.end())},
+          {"returns", e.returns},
+          {"lengths", e.lengths},
+          {"effective_rank", d.rank.k_eff},
+          {"normalized_effective_rank", d.rank.normalized},
+          {"z_norm", d.z_norm},
+          {"h_norm", d.h_norm}};
 }
 
 nlohmann::json run_summary(const RunSpec& spec, const TrainResult& r) {

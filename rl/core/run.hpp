@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ class Run {
   Run(RunSpec spec, TrainOptions options);
 
   TrainResult train(Agent& agent);
+  // A run opened with resume: reads its checkpoint into agent without training, and returns the
+  // number of evaluations the run had made (what `orthorl eval` scores).
+  int64_t restore(Agent& agent);
 
  private:
   void evaluate_and_log(Agent& agent);
@@ -84,6 +88,21 @@ class Run {
   double last_eval_return_, last_row_wall_ = 0, wall_offset_ = 0;
   std::chrono::steady_clock::time_point start_;
 };
+
+// What `orthorl eval` asks of a run directory.
+struct EvalRequest {
+  std::string run_dir;
+  int episodes = 0;               // evaluation episodes, one per test env; 0: the run's test_envs
+  std::optional<uint64_t> seed;   // their reset seed; default: the run's last evaluation's
+};
+
+// Scores the agent of run_dir's checkpoint (final weights once the run finished, the latest
+// checkpoint of an interrupted one) with the Evaluator and diagnostics training uses, as JSON:
+// run, algorithm, env, variant, training seed, env_steps, eval_seed, episodes, return mean,
+// std, min and max, every return and length, effective_rank, normalized_effective_rank, z_norm,
+// h_norm. With the default seed and episodes it repeats the run's last evaluation exactly.
+// InputError for a directory without a checkpoint.
+nlohmann::json evaluate_run(const RunSpec& spec, Agent& agent, const EvalRequest& request);
 
 // The summary.json of a finished run.
 nlohmann::json run_summary(const RunSpec& spec, const TrainResult& r);

@@ -24,6 +24,9 @@ const std::vector<AgentEntry>& agents() {
        },
        [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
          return train_dqn(DqnExperiment::from_json(flat), seed, options);
+       },
+       [](const nlohmann::json& flat, uint64_t seed, const EvalRequest& request) {
+         return evaluate_dqn(DqnExperiment::from_json(flat), seed, request);
        }},
   };
   return table;

@@ -41,6 +41,8 @@ struct AgentEntry {
   // canonical form config.json records.
   nlohmann::json (*canonical)(const nlohmann::json& flat);
   TrainResult (*train)(const nlohmann::json& flat, uint64_t seed, const TrainOptions& options);
+  // `orthorl eval`: the checkpoint of a run directory with this config and seed, scored.
+  nlohmann::json (*evaluate)(const nlohmann::json& flat, uint64_t seed, const EvalRequest& request);
 };
 const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
 

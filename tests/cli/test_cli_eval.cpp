@@ -1,0 +1,105 @@
+// `orthorl eval RUN` on a real run directory: the JSON it writes, that its default repeats the
+// run's last evaluation, and bad input.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "binary.hpp"
+
+namespace fs = std::filesystem;
+using orthorl::testing::lines;
+using orthorl::testing::run_binary;
+
+namespace {
+
+// A short finished CartPole run with 8 evaluation episodes, trained once for every test here.
+const std::string& trained_run() {
+  static const std::string dir = [] {
+    const std::string d = (fs::temp_directory_path() / "orthorl_cli_eval_run").string();
+    fs::remove_all(d);
+    const auto o = run_binary({"train", "--preset", "cartpole-dqn", "--k", "2", "--seed", "3",
+                               "--steps", "3000", "--set", "learning_starts=500", "--set",
+                               "buffer_size=2000", "--set", "batch_size=32", "--set",
+                               "num_evals=3", "--set", "test_envs=8", "--out", d});
+    REQUIRE_MESSAGE(o.status == 0, o.err);
+    return d;
+  }();
+  return dir;
+}
+
+// A column of the last row of a run's metrics.csv, as written.
+std::string last_metric(const std::string& run, const std::string& name) {
+  const auto rows = lines(orthorl::read_file(run + "/metrics.csv"));
+  auto cells = [](const std::string& row) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    for (size_t comma; (comma = row.find(',', start)) != std::string::npos; start = comma + 1)
+      out.push_back(row.substr(start, comma - start));
+    out.push_back(row.substr(start));
+    return out;
+  };
+  const auto header = cells(rows.front()), last = cells(rows.back());
+  for (size_t c = 0; c < header.size(); ++c)
+    if (header[c] == name) return last[c];
+  FAIL("no column " << name);
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("eval RUN repeats the run's last evaluation with the same evaluator, as JSON") {
+  const std::string& run = trained_run();
+  const auto o = run_binary({"eval", run});
+  REQUIRE_MESSAGE(o.status == 0, o.err);
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  CHECK(j["env"] == "CartPole-v1");
+  CHECK(j["algorithm"] == "dqn");
+  CHECK(j["variant"] == "fixed-k2");
+  CHECK(j["seed"] == 3);
+  CHECK(j["env_steps"] == 3000);
+  CHECK(j["episodes"] == 8);
+  CHECK(j["returns"].size() == 8);
+  CHECK(j["lengths"].size() == 8);
+  CHECK(j["eval_seed"] == 1'000'000'007ull + 2);
+  // The last metrics row's figures, to the last bit.
+  CHECK(j["return_mean"].get<double>() == std::stod(last_metric(run, "eval_return_mean")));
+  CHECK(j["return_std"].get<double>() == std::stod(last_metric(run, "eval_return_std")));
+  CHECK(j["effective_rank"].get<double>() == std::stod(last_metric(run, "effective_rank")));
+  CHECK(j["h_norm"].get<double>() == std::stod(last_metric(run, "h_norm")));
+}
+
+TEST_CASE("eval RUN --episodes N --seed S --out FILE writes N episodes from that seed") {
+  const std::string& run = trained_run();
+  const std::string file = (fs::temp_directory_path() / "orthorl_cli_eval.json").string();
+  fs::remove(file);
+  const auto o = run_binary({"eval", run, "--episodes", "3", "--seed", "11", "--out", file});
+  REQUIRE_MESSAGE(o.status == 0, o.err);
+  CHECK(o.out.empty());
+  const nlohmann::json j = nlohmann::json::parse(orthorl::read_file(file));
+  CHECK(j["episodes"] == 3);
+  CHECK(j["eval_seed"] == 11);
+  CHECK(j["returns"].size() == 3);
+  // The same request gives the same bytes.
+  const auto again = run_binary({"eval", run, "--episodes", "3", "--seed", "11"});
+  CHECK(nlohmann::json::parse(again.out) == j);
+}
+
+TEST_CASE("eval refuses what is not a run directory, and bad counts, with status 2") {
+  const std::string missing = (fs::temp_directory_path() / "orthorl_cli_no_such_run").string();
+  fs::remove_all(missing);
+  const auto o = run_binary({"eval", missing});
+  CHECK(o.status == 2);
+  CHECK(o.err.find(missing + " is not a run directory") != std::string::npos);
+  // A directory with a config.json that is not a run's.
+  fs::create_directories(missing);
+  orthorl::atomic_write_file(missing + "/config.json", "{\"lr\": 0.001}");
+  const auto not_run = run_binary({"eval", missing});
+  CHECK(not_run.status == 2);
+  CHECK(not_run.err.find("is not a run's config.json") != std::string::npos);
+  const auto bad = run_binary({"eval", trained_run(), "--episodes", "0"});
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--episodes 0; accepted: an integer in [1, 100000]") != std::string::npos);
+  const auto no_args = run_binary({"eval"});
+  CHECK(no_args.status == 2);
+}
