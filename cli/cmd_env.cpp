@@ -18,6 +18,8 @@
 #include "envs/random_policy.hpp"
 #include "envs/registry.hpp"
 #include "envs/trace.hpp"
+#include "rl/core/evaluator.hpp"
+#include "rl/experiments/presets.hpp"
 #include "tensor/error.hpp"
 
 namespace orthorl::cli {
@@ -223,18 +225,73 @@ int agent_action(const envs::MinAtarEnv& env, Key key) {
   return 0;
 }
 
-// env play: a person plays a MinAtar game, one step per frame.
+// env play: a person plays a MinAtar game, one step per frame; or, with --run, the trained
+// policy of a run directory plays one episode of the run's env.
 struct PlayArgs {
   EnvArgs env;
+  std::string run;
   uint64_t seed = 0;
   int frame_ms = 150;
 };
+
+// The policy's episode: classic control prints one line per step; MinAtar draws a frame per
+// step, animated in place on a terminal and one after another otherwise.
+void run_policy_play(const PlayArgs& p) {
+  if (!p.env.id.empty() || !p.env.options.empty())
+    throw InputError("env play: --run plays the run's own env; drop --env and --option");
+  rl::SavedAgent saved = rl::restore_run(p.run);
+  const envs::EnvPtr env = rl::env_factory(saved.spec.run)();
+  const bool game = dynamic_cast<const envs::MinAtarEnv*>(env.get()) != nullptr;
+  const bool animate = game && isatty(STDOUT_FILENO);
+  const bool discrete = env->action_space().kind == envs::Space::Kind::kDiscrete;
+  const int o = int(env->observation_space().numel());
+  std::vector<float> obs(o);
+  Tensor batch(Shape{1, o});
+  rl::PolicyStep step;
+  env->reset(p.seed, obs);
+  const std::string title = env->id() + " played by " + p.run;
+  double ret = 0;
+  for (int t = 1;; ++t) {
+    // The policy's action on this observation, then the step.
+    std::copy(obs.begin(), obs.end(), batch.data());
+    saved.agent->evaluation_policy(batch, step);
+    std::string action;
+    envs::StepResult r;
+    if (discrete) {
+      action = std::to_string(step.actions[0]);
+      r = env->step(step.actions[0], obs);
+    } else {
+      const std::span<const float> box(step.box.data(), env->action_space().numel());
+      for (float v : box) action += (action.empty() ? "" : ",") + std::to_string(v);
+      r = env->step(box, obs);
+    }
+    ret += r.reward;
+    if (!game) {
+      std::printf("t=%d action=%s reward=%g return=%g %s\n", t, action.c_str(), r.reward, ret,
+                  env->render().c_str());
+    } else {
+      std::printf("%s%s  t=%d  action=%s  return=%g\n%s", animate ? "\x1b[H\x1b[2J" : "",
+                  title.c_str(), t, action.c_str(), ret, env->render().c_str());
+      std::fflush(stdout);
+      if (animate) ::usleep(useconds_t(p.frame_ms) * 1000);
+    }
+    if (r.done()) {
+      std::printf("episode over (%s) after %d steps, return %g\n",
+                  r.terminated ? "terminated" : "truncated", t, ret);
+      return;
+    }
+  }
+}
 
 void run_play(const PlayArgs& p) {
   const EnvArgs& a = p.env;
   if (p.frame_ms < 10 || p.frame_ms > 5000)
     throw InputError("env play: --frame-ms must be in [10, 5000], got " +
                      std::to_string(p.frame_ms));
+  if (!p.run.empty()) return run_policy_play(p);
+  if (a.id.empty())
+    throw InputError("env play: give --env ID to play a MinAtar game yourself, or --run RUN to "
+                     "watch a trained policy");
   const envs::EnvPtr env = a.make();
   const auto* game = dynamic_cast<const envs::MinAtarEnv*>(env.get());
   if (!game) throw InputError("env play: " + a.id + " is not a MinAtar game");
@@ -298,8 +355,13 @@ void add_env_command(CLI::App& app) {
   st->callback([stats] { run_stats(*stats); });
 
   auto play = std::make_shared<PlayArgs>();
-  CLI::App* pl = env->add_subcommand("play", "play a MinAtar game: arrows, space, q to quit");
-  add_env_args(pl, play->env);
+  CLI::App* pl = env->add_subcommand(
+      "play", "play a MinAtar game (arrows, space, q to quit), or watch a run's policy (--run)");
+  pl->add_option("--env", play->env.id, "environment id (see `orthorl env list`)");
+  pl->add_option("--option,-o", play->env.options, kOptionHelp);
+  pl->add_option("--run", play->run,
+                 "run directory: its trained policy plays one episode of the run's env (classic "
+                 "control: one line per step; MinAtar: a frame per step)");
   pl->add_option("--seed", play->seed, "reset seed")->capture_default_str();
   pl->add_option("--frame-ms", play->frame_ms, "milliseconds per step")->capture_default_str();
   pl->callback([play] { run_play(*play); });

@@ -1,7 +1,6 @@
 // orthorl eval RUN: the agent a run directory holds, scored by the evaluator training uses, as
 // JSON on stdout or in --out FILE.
 #include <cstdio>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
@@ -18,19 +17,6 @@ struct EvalArgs {
   int64_t seed = -1;
 };
 
-// The agent, config and seed a run directory's config.json records.
-rl::ResolvedConfig run_config(const std::string& run) {
-  const std::string file = run + "/config.json";
-  if (!std::filesystem::is_directory(run) || !std::filesystem::exists(file))
-    throw InputError("eval: " + run + " is not a run directory (no " + file + "); expected a "
-                     "directory that `orthorl train --out` or a sweep wrote");
-  const rl::ResolvedConfig c = rl::resolve_config({"", file, {}});
-  if (!c.seed)
-    throw InputError("eval: " + file + " is not a run's config.json (it holds no seed); expected "
-                     "the one `orthorl train` writes");
-  return c;
-}
-
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
@@ -46,9 +32,7 @@ void add_eval_command(CLI::App& app) {
                   "then repeats exactly)");
   sub->add_option("--out", args->out, "Write the JSON to this file instead of stdout");
   sub->callback([sub, args] {
-    const rl::ResolvedConfig c = run_config(args->run);
     rl::EvalRequest request;
-    request.run_dir = args->run;
     if (sub->count("--episodes")) {
       if (args->episodes < 1)
         throw InputError("eval: --episodes " + std::to_string(args->episodes) +
@@ -61,7 +45,8 @@ void add_eval_command(CLI::App& app) {
                          "; accepted: an integer >= 0");
       request.seed = uint64_t(args->seed);
     }
-    const nlohmann::json result = rl::find_agent(c.agent).evaluate(c.config, *c.seed, request);
+    rl::SavedAgent saved = rl::restore_run(args->run);
+    const nlohmann::json result = rl::evaluate_saved(saved, request);
     const std::string text = result.dump(2) + "\n";
     if (args->out.empty()) {
       std::fwrite(text.data(), 1, text.size(), stdout);

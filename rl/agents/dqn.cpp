@@ -189,10 +189,10 @@ TrainResult train_dqn(const DqnExperiment& c, uint64_t seed, const TrainOptions&
   return run.train(agent);
 }
 
-nlohmann::json evaluate_dqn(const DqnExperiment& c, uint64_t seed, const EvalRequest& request) {
+SavedAgent restore_dqn(const DqnExperiment& c, uint64_t seed, const std::string& run_dir) {
   validate(c);
-  DqnAgent agent(c, seed);
-  return evaluate_run({"dqn", c.to_json(), seed, c.run, c.network}, agent, request);
+  return restore_agent({"dqn", c.to_json(), seed, c.run, c.network},
+                       std::make_unique<DqnAgent>(c, seed), run_dir);
 }
 
 }  // namespace orthorl::rl

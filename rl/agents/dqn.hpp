@@ -81,8 +81,8 @@ class DqnAgent : public Agent {
 // A DQN run: validates the config, prepares the run directory and trains (rl/core/run.hpp).
 TrainResult train_dqn(const DqnExperiment& config, uint64_t seed, const TrainOptions& options);
 
-// The checkpoint of a DQN run directory scored as `orthorl eval` does (rl/core/run.hpp).
-nlohmann::json evaluate_dqn(const DqnExperiment& config, uint64_t seed, const EvalRequest& request);
+// The DQN agent of a run directory, read back from its checkpoint (rl/core/run.hpp).
+SavedAgent restore_dqn(const DqnExperiment& config, uint64_t seed, const std::string& run_dir);
 
 // The TD target y = r + gamma (1 - terminated) max_a' Q_target(s', a') for each row.
 // Shapes: reward, not_terminated (B, 1); q_next (B, A); out (B, 1).

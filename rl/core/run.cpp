@@ -180,21 +180,26 @@ void Run::load_checkpoint(Agent& agent) {
   resumed_steps_ = agent.env_steps();
 }
 
-nlohmann::json evaluate_run(const RunSpec& spec, Agent& agent, const EvalRequest& request) {
-  const std::string checkpoint = request.run_dir + "/checkpoint/state.ckpt";
+SavedAgent restore_agent(RunSpec spec, std::unique_ptr<Agent> agent, const std::string& run_dir) {
+  const std::string checkpoint = run_dir + "/checkpoint/state.ckpt";
   if (!fs::exists(checkpoint))
-    throw InputError(request.run_dir + " holds no checkpoint (" + checkpoint + "): the run "
-                     "never reached its first one; train it further with --resume");
+    throw InputError(run_dir + " holds no checkpoint (" + checkpoint + "): the run never "
+                     "reached its first one; train it further with --resume");
+  SavedAgent saved{run_dir, std::move(spec), std::move(agent), 0};
+  Run run(saved.spec, TrainOptions{run_dir, /*resume=*/true});
+  saved.evals_done = run.restore(*saved.agent);
+  return saved;
+}
+
+nlohmann::json evaluate_saved(SavedAgent& saved, const EvalRequest& request) {
   if (request.episodes < 0 || request.episodes > 100'000)
     throw InputError("--episodes " + std::to_string(request.episodes) +
                      "; accepted: an integer in [1, 100000]");
-  // The agent as the checkpoint left it, and the episodes of the run's last evaluation.
-  int64_t evals_done = 0;
-  {
-    Run run(spec, TrainOptions{request.run_dir, /*resume=*/true});
-    evals_done = run.restore(agent);
-  }
-  const uint64_t seed = request.seed.value_or(kEvalSeed + uint64_t(std::max<int64_t>(0, evals_done - 1)));
+  const RunSpec& spec = saved.spec;
+  Agent& agent = *saved.agent;
+  // The episodes of the run's last evaluation, unless asked otherwise.
+  const uint64_t seed =
+      request.seed.value_or(kEvalSeed + uint64_t(std::max<int64_t>(0, saved.evals_done - 1)));
   RunConfig config = spec.run;
   if (request.episodes > 0) config.test_envs = request.episodes;
   Evaluator evaluator(config);
@@ -208,7 +213,7 @@ nlohmann::json evaluate_run(const RunSpec& spec, Agent& agent, const EvalRequest
   for (double r : e.returns) sq += (r - mean) * (r - mean);
   const FeatureDiagnostics d = diagnose(e);
   const std::string projection = nn::to_string(spec.network.projection);
-  return {{"run", request.run_dir},
+  return {{"run", saved.run_dir},
           {"algorithm", spec.algorithm},
           {"env", spec.run.env},
           {"variant", variant_name(projection, spec.network.bottleneck_width())},

@@ -89,20 +89,30 @@ class Run {
   std::chrono::steady_clock::time_point start_;
 };
 
-// What `orthorl eval` asks of a run directory.
-struct EvalRequest {
+// A trained agent read back from its run directory, for `orthorl eval` and `env play --run`.
+struct SavedAgent {
   std::string run_dir;
-  int episodes = 0;               // evaluation episodes, one per test env; 0: the run's test_envs
-  std::optional<uint64_t> seed;   // their reset seed; default: the run's last evaluation's
+  RunSpec spec;
+  std::unique_ptr<Agent> agent;
+  int64_t evals_done = 0;  // the evaluations the run had made when it wrote the checkpoint
 };
 
-// Scores the agent of run_dir's checkpoint (final weights once the run finished, the latest
-// checkpoint of an interrupted one) with the Evaluator and diagnostics training uses, as JSON:
-// run, algorithm, env, variant, training seed, env_steps, eval_seed, episodes, return mean,
-// std, min and max, every return and length, effective_rank, normalized_effective_rank, z_norm,
-// h_norm. With the default seed and episodes it repeats the run's last evaluation exactly.
-// InputError for a directory without a checkpoint.
-nlohmann::json evaluate_run(const RunSpec& spec, Agent& agent, const EvalRequest& request);
+// The checkpoint of run_dir (the final weights once the run finished, the latest checkpoint of
+// an interrupted one) read into agent, which spec's config and seed made. InputError for a
+// directory without a checkpoint, locked by a training process, or written by another config.
+SavedAgent restore_agent(RunSpec spec, std::unique_ptr<Agent> agent, const std::string& run_dir);
+
+// What `orthorl eval` asks.
+struct EvalRequest {
+  int episodes = 0;              // evaluation episodes, one per test env; 0: the run's test_envs
+  std::optional<uint64_t> seed;  // their reset seed; default: the run's last evaluation's
+};
+
+// Scores a saved agent with the Evaluator and diagnostics training uses, as JSON: run,
+// algorithm, env, variant, training seed, env_steps, eval_seed, episodes, return mean, std, min
+// and max, every return and length, effective_rank, normalized_effective_rank, z_norm, h_norm.
+// With the default seed and episodes it repeats the run's last evaluation exactly.
+nlohmann::json evaluate_saved(SavedAgent& saved, const EvalRequest& request);
 
 // The summary.json of a finished run.
 nlohmann::json run_summary(const RunSpec& spec, const TrainResult& r);

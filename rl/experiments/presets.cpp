@@ -1,5 +1,7 @@
 #include "rl/experiments/presets.hpp"
 
+#include <filesystem>
+
 #include "rl/agents/dqn.hpp"
 #include "rl/core/overrides.hpp"
 #include "tensor/atomic_file.hpp"
@@ -25,8 +27,8 @@ const std::vector<AgentEntry>& agents() {
        [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
          return train_dqn(DqnExperiment::from_json(flat), seed, options);
        },
-       [](const nlohmann::json& flat, uint64_t seed, const EvalRequest& request) {
-         return evaluate_dqn(DqnExperiment::from_json(flat), seed, request);
+       [](const nlohmann::json& flat, uint64_t seed, const std::string& run_dir) {
+         return restore_dqn(DqnExperiment::from_json(flat), seed, run_dir);
        }},
   };
   return table;
@@ -117,6 +119,18 @@ ResolvedConfig resolve_config(const ConfigRequest& request) {
   // 4. Parse and validate.
   r.config = agent.canonical(flat);
   return r;
+}
+
+SavedAgent restore_run(const std::string& run_dir) {
+  const std::string file = run_dir + "/config.json";
+  if (!std::filesystem::is_directory(run_dir) || !std::filesystem::exists(file))
+    throw InputError(run_dir + " is not a run directory (no " + file + "); expected a directory "
+                     "that `orthorl train --out` or a sweep wrote");
+  const ResolvedConfig c = resolve_config({"", file, {}});
+  if (!c.seed)
+    throw InputError(file + " is not a run's config.json (it holds no seed); expected the one "
+                     "`orthorl train` writes");
+  return find_agent(c.agent).restore(c.config, *c.seed, run_dir);
 }
 
 }  // namespace orthorl::rl

@@ -41,8 +41,8 @@ struct AgentEntry {
   // canonical form config.json records.
   nlohmann::json (*canonical)(const nlohmann::json& flat);
   TrainResult (*train)(const nlohmann::json& flat, uint64_t seed, const TrainOptions& options);
-  // `orthorl eval`: the checkpoint of a run directory with this config and seed, scored.
-  nlohmann::json (*evaluate)(const nlohmann::json& flat, uint64_t seed, const EvalRequest& request);
+  // The agent of a run directory with this config and seed, read back from its checkpoint.
+  SavedAgent (*restore)(const nlohmann::json& flat, uint64_t seed, const std::string& run_dir);
 };
 const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
 
@@ -59,5 +59,9 @@ struct ResolvedConfig {
 };
 
 ResolvedConfig resolve_config(const ConfigRequest& request);
+
+// The trained agent of a run directory: its config.json's agent, config and seed, and its
+// checkpoint. InputError naming the directory when it is not a run's.
+SavedAgent restore_run(const std::string& run_dir);
 
 }  // namespace orthorl::rl

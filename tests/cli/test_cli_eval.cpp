@@ -103,3 +103,35 @@ TEST_CASE("eval refuses what is not a run directory, and bad counts, with status
   const auto no_args = run_binary({"eval"});
   CHECK(no_args.status == 2);
 }
+
+TEST_CASE("env play --run prints the trained policy's CartPole episode, one line per step") {
+  const auto o = run_binary({"env", "play", "--run", trained_run(), "--seed", "4"});
+  REQUIRE_MESSAGE(o.status == 0, o.err);
+  const auto rows = lines(o.out);
+  REQUIRE(rows.size() >= 2);
+  // t=1 ... t=T, each with the action taken and the running return, then the summary.
+  const int steps = int(rows.size()) - 1;
+  for (int t = 1; t <= steps; ++t) {
+    const std::string& row = rows[size_t(t - 1)];
+    CHECK(row.rfind("t=" + std::to_string(t) + " action=", 0) == 0);
+    CHECK((row.find(" action=0 ") != std::string::npos || row.find(" action=1 ") != std::string::npos));
+    CHECK(row.find(" return=" + std::to_string(t) + " ") != std::string::npos);
+  }
+  CHECK(rows.back().rfind("episode over (", 0) == 0);
+  CHECK(rows.back().find("after " + std::to_string(steps) + " steps, return " +
+                         std::to_string(steps)) != std::string::npos);
+  // The same seed plays the same episode.
+  CHECK(run_binary({"env", "play", "--run", trained_run(), "--seed", "4"}).out == o.out);
+}
+
+TEST_CASE("env play refuses a bad --run, and --run with --env, with status 2") {
+  const auto o = run_binary({"env", "play", "--run", "/nonexistent/run"});
+  CHECK(o.status == 2);
+  CHECK(o.err.find("/nonexistent/run is not a run directory") != std::string::npos);
+  const auto both = run_binary({"env", "play", "--run", trained_run(), "--env", "CartPole-v1"});
+  CHECK(both.status == 2);
+  CHECK(both.err.find("drop --env") != std::string::npos);
+  const auto neither = run_binary({"env", "play"});
+  CHECK(neither.status == 2);
+  CHECK(neither.err.find("--run RUN") != std::string::npos);
+}
