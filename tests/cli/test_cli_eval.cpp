@@ -135,3 +135,26 @@ TEST_CASE("env play refuses a bad --run, and --run with --env, with status 2") {
   CHECK(neither.status == 2);
   CHECK(neither.err.find("--run RUN") != std::string::npos);
 }
+
+TEST_CASE("env play --run draws a MinAtar frame per step of the trained policy") {
+  const std::string d = (fs::temp_directory_path() / "orthorl_cli_play_breakout").string();
+  fs::remove_all(d);
+  const auto trained = run_binary({"train", "--preset", "cartpole-dqn", "--set",
+                                   "env=Breakout-MinAtar", "--k", "2", "--steps", "1000", "--set",
+                                   "learning_starts=500", "--set", "buffer_size=1000", "--set",
+                                   "batch_size=16", "--set", "num_evals=1", "--set", "test_envs=2",
+                                   "--out", d});
+  REQUIRE_MESSAGE(trained.status == 0, trained.err);
+  const auto o = run_binary({"env", "play", "--run", d});
+  REQUIRE_MESSAGE(o.status == 0, o.err);
+  // Not a terminal: the frames one after another, each under its header line, then the summary.
+  const auto rows = lines(o.out);
+  REQUIRE(!rows.empty());
+  CHECK(rows.back().rfind("episode over (", 0) == 0);
+  int frames = 0;
+  for (const std::string& row : rows)
+    if (row.rfind("Breakout-MinAtar played by " + d + "  t=", 0) == 0) ++frames;
+  CHECK(frames >= 1);
+  CHECK(rows.back().find("after " + std::to_string(frames) + " steps") != std::string::npos);
+  CHECK(o.out.find("\x1b[2J") == std::string::npos);
+}
