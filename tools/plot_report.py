@@ -6,33 +6,16 @@ into SWEEP_DIR, one panel per env:
   learning_curves.png   IQM eval return over env steps, 95% CI bands, one line per variant
   final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band
   effective_rank.png    IQM normalised effective rank over env steps, 95% CI bands
-Needs matplotlib (Debian: python3-matplotlib). When the python3 on PATH lacks it (a pyenv or a
-virtualenv in front of Debian's), the script re-runs itself under /usr/bin/python3 if that one
-differs. Exit status 3 when no matplotlib is found.
+Needs matplotlib (Debian: python3-matplotlib): when the python3 on PATH lacks it, the script
+re-runs itself under Debian's /usr/bin/python3 (tools/plotting.py). Exit status 3 when no
+matplotlib is found, 2 for a directory without report.json.
 """
+import argparse
 import json
 import os
 import sys
 
-DEBIAN_PYTHON = "/usr/bin/python3"
-REEXEC_FLAG = "ORTHORL_PLOT_REEXEC"
-
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-except ImportError:
-    # Try Debian's interpreter once before giving up.
-    here = os.path.realpath(sys.executable)
-    if (os.path.exists(DEBIAN_PYTHON) and os.path.realpath(DEBIAN_PYTHON) != here
-            and not os.environ.get(REEXEC_FLAG)):
-        os.environ[REEXEC_FLAG] = "1"
-        os.execv(DEBIAN_PYTHON, [DEBIAN_PYTHON, os.path.abspath(__file__)] + sys.argv[1:])
-    sys.stderr.write("plot_report.py: matplotlib and numpy are not installed for %s "
-                     "(Debian: apt-get install python3-matplotlib)\n" % sys.executable)
-    sys.exit(3)
+from plotting import np, plt
 
 DPI = 100
 PANEL = (5.0, 3.6)  # inches per env panel
@@ -129,10 +112,13 @@ def plot_final_vs_k(report, path):
 
 
 def main(argv):
-    if len(argv) != 2:
-        sys.stderr.write("usage: plot_report.py SWEEP_DIR\n")
-        return 2
-    sweep = argv[1]
+    parser = argparse.ArgumentParser(
+        prog="plot_report.py", description=__doc__.split("\n")[0],
+        epilog="Writes learning_curves.png, final_iqm_vs_k.png and effective_rank.png into "
+               "SWEEP_DIR.")
+    parser.add_argument("sweep", metavar="SWEEP_DIR",
+                        help="a sweep directory holding report.json (from `orthorl report`)")
+    sweep = parser.parse_args(argv[1:]).sweep
     report_path = os.path.join(sweep, "report.json")
     if not os.path.exists(report_path):
         sys.stderr.write("plot_report.py: %s is missing: run `orthorl report %s` first\n"

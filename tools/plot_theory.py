@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Plots of two theory checks from `orthorl theory --json` output.
 
-    orthorl theory --json > theory.json && tools/plot_theory.py theory.json --out docs/theory
-    orthorl theory --json | tools/plot_theory.py - --out docs/theory
+    orthorl theory --json > theory.json && tools/plot_theory.py theory.json
+    orthorl theory --json | tools/plot_theory.py - --out docs/theory   (the committed plots)
 
 Writes
   gaussian_basis.png  check 3: a fixed Gaussian B against a fixed orthonormal B at the same
@@ -11,17 +11,15 @@ Writes
                       step size, from the check `gaussian_separation`;
   rank_threshold.png  check 6: final loss against the bottleneck width k, with the
                       Eckart-Young tail and the rank r, and the loss curves, from `rank_threshold`.
-Matplotlib only (Agg backend).
+into --out DIR (default runs/theory, which git ignores; docs/theory holds the committed ones).
+Matplotlib only (Agg backend), found as tools/plotting.py finds it.
 """
 import argparse
 import json
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
+from plotting import plt
 
 GAUSSIAN, ORTHONORMAL = "tab:red", "tab:blue"
 
@@ -86,8 +84,8 @@ def plot_rank(check, path):
     below = [(k, t) for k, t in zip(ks, tail) if t > 0]
     left.semilogy([k for k, _ in below], [t for _, t in below], "x", color="tab:orange",
                   markersize=10, label="Eckart-Young tail")
-    left.axvline(r - 0.5, color="gray", linestyle="--", linewidth=1)
-    left.text(r - 0.45, max(loss) ** 0.5 * min(max(v, floor) for v in loss) ** 0.5,
+    left.axvline(r, color="gray", linestyle="--", linewidth=1)
+    left.text(r + 0.05, max(loss) ** 0.5 * min(max(v, floor) for v in loss) ** 0.5,
               f"k = r = {int(r)}", fontsize=8, color="gray")
     left.set_xlabel("bottleneck width k")
     left.set_ylabel("loss / mean(y^2)")
@@ -113,7 +111,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("input", nargs="?", default="-",
                         help="JSON from `orthorl theory --json`, or - for stdin (default)")
-    parser.add_argument("--out", default="docs/theory", help="output directory")
+    parser.add_argument("--out", default="runs/theory",
+                        help="output directory (default runs/theory; the committed plots are in "
+                             "docs/theory)")
     args = parser.parse_args()
     checks = load_checks(args.input)
     os.makedirs(args.out, exist_ok=True)

@@ -1,5 +1,6 @@
-// Runs the orthorl binary under test (ORTHORL_BINARY) as a user would, with its stdout and stderr
-// kept apart: what a CLI test of one command needs.
+// Runs the orthorl binary under test (ORTHORL_BINARY), or another program such as a script of
+// tools/, as a user would, with its stdout and stderr kept apart: what a CLI test of one command
+// needs.
 #pragma once
 
 #include <fcntl.h>
@@ -22,12 +23,14 @@ struct Output {
   std::string err;     // stderr
 };
 
-// orthorl args..., stdin from /dev/null; its output goes through files in the temp directory.
-inline Output run_binary(const std::vector<std::string>& args) {
+// program args... (found on PATH), in the directory cwd unless empty, stdin from /dev/null; its
+// output goes through files in the temp directory.
+inline Output run_program(const std::string& program, const std::vector<std::string>& args,
+                          const std::string& cwd = "") {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string out = (dir / "orthorl_cli_stdout").string();
   const std::string err = (dir / "orthorl_cli_stderr").string();
-  std::vector<std::string> all = {ORTHORL_BINARY};
+  std::vector<std::string> all = {program};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
@@ -37,9 +40,10 @@ inline Output run_binary(const std::vector<std::string>& args) {
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
   pid_t pid = 0;
   Output o;
-  const int spawned = posix_spawn(&pid, all[0].c_str(), &fa, nullptr, argv.data(), environ);
+  const int spawned = posix_spawnp(&pid, all[0].c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   if (spawned != 0) return o;
   int status = 0;
@@ -48,6 +52,11 @@ inline Output run_binary(const std::vector<std::string>& args) {
   o.out = read_file(out);
   o.err = read_file(err);
   return o;
+}
+
+// orthorl args...
+inline Output run_binary(const std::vector<std::string>& args) {
+  return run_program(ORTHORL_BINARY, args);
 }
 
 // The lines of a text, without their newlines.

@@ -1,0 +1,43 @@
+// The plot scripts of tools/ as a user runs them: --help, and where they write by default.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+
+#include "binary.hpp"
+
+namespace fs = std::filesystem;
+using orthorl::testing::run_binary;
+using orthorl::testing::run_program;
+
+namespace {
+const std::string kTools = fs::canonical(std::string(ORTHORL_TEST_DATA) + "/../../tools").string();
+}  // namespace
+
+TEST_CASE("plot_report.py --help prints its usage instead of reading a directory named --help") {
+  const auto o = run_program("python3", {kTools + "/plot_report.py", "--help"});
+  CHECK_MESSAGE(o.status == 0, o.err);
+  CHECK(o.out.find("usage: plot_report.py") != std::string::npos);
+  CHECK(o.out.find("SWEEP_DIR") != std::string::npos);
+  // A directory without a report says what to run.
+  const auto missing = run_program("python3", {kTools + "/plot_report.py", "/nonexistent"});
+  CHECK(missing.status == 2);
+  CHECK(missing.err.find("run `orthorl report /nonexistent` first") != std::string::npos);
+}
+
+TEST_CASE("plot_theory.py --help works, and by default it writes under runs/, not docs/") {
+  const auto help = run_program("python3", {kTools + "/plot_theory.py", "--help"});
+  CHECK_MESSAGE(help.status == 0, help.err);
+  CHECK(help.out.find("usage: plot_theory.py") != std::string::npos);
+  // The theory checks' JSON, plotted from a scratch directory with the default --out.
+  const fs::path dir = fs::temp_directory_path() / "orthorl_tools_theory";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto theory = run_binary({"theory", "--json"});
+  REQUIRE(theory.status == 0);
+  orthorl::atomic_write_file((dir / "theory.json").string(), theory.out);
+  const auto o = run_program("python3", {kTools + "/plot_theory.py", "theory.json"}, dir.string());
+  CHECK_MESSAGE(o.status == 0, o.err);
+  CHECK(fs::exists(dir / "runs/theory/rank_threshold.png"));
+  CHECK(fs::exists(dir / "runs/theory/gaussian_basis.png"));
+  CHECK_FALSE(fs::exists(dir / "docs"));
+}
