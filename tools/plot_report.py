@@ -4,7 +4,9 @@
 Reads SWEEP_DIR/report.json (written by `orthorl report`, layout in rl/report.hpp) and writes
 into SWEEP_DIR, one panel per env:
   learning_curves.png   IQM eval return over env steps, 95% CI bands, one line per variant
-  final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band
+  final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band,
+                        the recovery bar (the threshold a fixed k's IQM must reach) and each
+                        fixed k marked as recovering or not, so that k_min can be read off
   effective_rank.png    IQM normalised effective rank over env steps, 95% CI bands
 Needs matplotlib (Debian: python3-matplotlib): when the python3 on PATH lacks it, the script
 re-runs itself under Debian's /usr/bin/python3 (tools/plotting.py). Exit status 3 when no
@@ -94,7 +96,20 @@ def plot_final_vs_k(report, path):
             err = np.array([[r["iqm"] - r["ci_low"] for r in pr],
                             [r["ci_high"] - r["iqm"] for r in pr]])
             ax.errorbar(k, mid, yerr=err, marker="o", capsize=3, label=projection)
-        k_min = report["k_min"].get(env, {}).get("k_min")
+        # The recovery bar, and which fixed k clear it (both rules: report.json "recovery_rule").
+        rule = report["k_min"].get(env, {})
+        if rule.get("threshold") is not None:
+            ax.axhline(rule["threshold"], color="tab:green", linestyle="--", linewidth=1,
+                       label="recovery bar %.4g" % rule["threshold"])
+        hits = [c for c in rule.get("candidates", []) if c["recovers"]]
+        misses = [c for c in rule.get("candidates", []) if not c["recovers"]]
+        if hits:
+            ax.plot([c["k"] for c in hits], [c["iqm"] for c in hits], "o", markersize=11,
+                    markerfacecolor="none", markeredgecolor="tab:green", label="recovers")
+        if misses:
+            ax.plot([c["k"] for c in misses], [c["iqm"] for c in misses], "x", markersize=9,
+                    color="tab:red", label="does not recover")
+        k_min = rule.get("k_min")
         if k_min is not None:
             ax.axvline(k_min, color="grey", linestyle=":", label="k_min = %d" % k_min)
         if ks:
