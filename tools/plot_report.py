@@ -7,7 +7,9 @@ into SWEEP_DIR, one panel per env:
   final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band,
                         the recovery bar (the threshold a fixed k's IQM must reach) and each
                         fixed k marked as recovering or not, so that k_min can be read off
-  effective_rank.png    IQM normalised effective rank over env steps, 95% CI bands
+  effective_rank.png    IQM effective rank k_eff of h over env steps (the normalised rank times
+                        the bottleneck width, log scale), 95% CI bands: fixed-k variants sit
+                        near their own k instead of all at 1
 Needs matplotlib (Debian: python3-matplotlib): when the python3 on PATH lacks it, the script
 re-runs itself under Debian's /usr/bin/python3 (tools/plotting.py). Exit status 3 when no
 matplotlib is found, 2 for a directory without report.json.
@@ -53,7 +55,8 @@ def panels(n):
     return fig, axes[0]
 
 
-def plot_curves(report, key, ylabel, path, ylim=None):
+def plot_curves(report, key, ylabel, path, ylim=None, scale=None):
+    """One panel per env; scale(c) multiplies a curve's values (and sets a log2 axis)."""
     envs = report["envs"]
     fig, axes = panels(len(envs))
     for ax, env in zip(axes, envs):
@@ -63,6 +66,8 @@ def plot_curves(report, key, ylabel, path, ylim=None):
             x = values(c["env_steps"])
             y = c[key]
             mid, lo, hi = values(y["iqm"]), values(y["ci_low"]), values(y["ci_high"])
+            if scale:
+                mid, lo, hi = mid * scale(c), lo * scale(c), hi * scale(c)
             s = style[c["variant"]]
             ax.plot(x, mid, label="%s (n=%d)" % (label(c), c["n_seeds"]), **s)
             ax.fill_between(x, lo, hi, color=s["color"], alpha=0.15, linewidth=0)
@@ -71,11 +76,23 @@ def plot_curves(report, key, ylabel, path, ylim=None):
         ax.set_ylabel(ylabel)
         if ylim:
             ax.set_ylim(*ylim)
+        if scale:
+            ax.set_yscale("log", base=2)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
+
+
+def plot_effective_rank(report, path):
+    """k_eff = normalised rank x width when report.json has every width; else the normalised."""
+    if all(c.get("bottleneck_width") for c in report["curves"]):
+        plot_curves(report, "normalized_effective_rank", "IQM effective rank k_eff of h", path,
+                    scale=lambda c: c["bottleneck_width"])
+    else:
+        plot_curves(report, "normalized_effective_rank", "IQM normalised effective rank", path,
+                    ylim=(0, 1.05))
 
 
 def plot_final_vs_k(report, path):
@@ -146,9 +163,7 @@ def main(argv):
         ("learning_curves.png",
          lambda p: plot_curves(report, "eval_return", "IQM eval return", p)),
         ("final_iqm_vs_k.png", lambda p: plot_final_vs_k(report, p)),
-        ("effective_rank.png",
-         lambda p: plot_curves(report, "normalized_effective_rank",
-                               "IQM normalised effective rank", p, ylim=(0, 1.05))),
+        ("effective_rank.png", lambda p: plot_effective_rank(report, p)),
     ]:
         # Draw into a temporary file, then rename: never a torn PNG.
         path = os.path.join(sweep, name)

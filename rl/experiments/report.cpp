@@ -31,6 +31,8 @@ struct RunData {
   std::vector<double> env_steps;    // (T)
   std::vector<double> eval_return;  // (T) eval_return_mean
   std::vector<double> rank;         // (T) normalized_effective_rank
+  int width = 0;                    // summary.json's k, the bottleneck width (D for the
+                                    // baseline); 0 when it does not say
 };
 
 // The finished runs of one (env, variant), by seed.
@@ -144,6 +146,7 @@ std::optional<RunData> read_run(const std::string& dir, const std::string& env,
   RunData run;
   run.seed = seed;
   run.final_return = f.get<double>();
+  if (s.contains("k") && s["k"].is_number_integer()) run.width = s["k"].get<int>();
   read_metrics(dir + "/metrics.csv", run);
   return run;
 }
@@ -248,6 +251,13 @@ json curve_json(const std::vector<Interval>& c) {
 
 json k_json(const std::string& projection, int k) {
   return projection == "none" ? json(nullptr) : json(k);
+}
+
+// The width that turns a curve's normalised rank back into k_eff: the runs' own (summary.json),
+// else a fixed variant's k; null for a baseline whose summaries do not say.
+json bottleneck_width(const Group& g) {
+  if (g.runs[0].width > 0) return g.runs[0].width;
+  return g.projection == "none" ? json(nullptr) : json(g.k);
 }
 
 // k_min of one env from its table rows.
@@ -383,6 +393,7 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options) 
          {"variant", g.variant},
          {"projection", g.projection},
          {"k", k_json(g.projection, g.k)},
+         {"bottleneck_width", bottleneck_width(g)},
          {"n_seeds", g.runs.size()},
          {"env_steps", g.runs[0].env_steps},
          {"eval_return", curve_json(curve(g, &RunData::eval_return, curve_options))},

@@ -89,8 +89,10 @@ void write_run(const std::string& sweep, const std::string& env, const std::stri
   // Seed 0 has no rank at the first evaluation: that point of the rank curve is left out.
   if (seed == 0) ranks[0] = "nan";
   write_text(dir + "/metrics.csv", metrics_csv(steps, returns, ranks));
-  const json summary = {{"env", env},   {"variant", variant}, {"status", status},
-                        {"seed", seed}, {"env_steps", 3000},  {"final_eval_return", final_return}};
+  json summary = {{"env", env},   {"variant", variant}, {"status", status},
+                  {"seed", seed}, {"env_steps", 3000},  {"final_eval_return", final_return}};
+  // The baseline's summaries record its width, k = D, as run_summary() writes it.
+  if (variant == "none") summary["k"] = 128;
   write_text(dir + "/summary.json", summary.dump(2) + "\n");
 }
 
@@ -190,6 +192,10 @@ TEST_CASE("report writes report.json, scores_rliable.json and report.md that par
   CHECK(c["normalized_effective_rank"]["iqm"][0].is_null());
   CHECK(c["normalized_effective_rank"]["iqm"][1].is_number());
   CHECK(c["eval_return"]["ci_low"][0].get<double>() <= c["eval_return"]["iqm"][0].get<double>());
+  // Each curve names its bottleneck width, so that a plot can turn the normalised rank back
+  // into k_eff: a variant's k, and for the baseline what its summaries say (D).
+  for (const json& curve : rep["curves"])
+    CHECK(curve["bottleneck_width"] == (curve["k"].is_null() ? json(128) : curve["k"]));
   // rliable's layout: {variant: runs x tasks}, tasks in env order, seeds finished in every env.
   const json sc = json::parse(read_file(dir.str() + "/scores_rliable.json"));
   CHECK(sc.size() == 4);
