@@ -51,8 +51,14 @@ void BM_Diagnose(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * kRows);
 }
-BENCHMARK(BM_Diagnose)->ArgName("k")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(kWidth)->Unit(
-    benchmark::kMicrosecond);
+BENCHMARK(BM_Diagnose)
+    ->ArgName("k")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(kWidth)
+    ->Unit(benchmark::kMicrosecond);
 
 // The centred baseline features in float64, as effective_rank() centres them.
 orthorl::linalg::Mat<double> centred() {

@@ -144,8 +144,8 @@ void run_check(const CheckArgs& c) {
     throw std::runtime_error(a.id + ": " + std::to_string(failed) + " of " + std::to_string(ran) +
                              " checks failed");
   if (skipped > 0) {
-    std::printf("%s: all %zu checks that apply passed; %d skipped (see above)\n", a.id.c_str(),
-                ran, skipped);
+    std::printf("%s: all %zu checks that apply passed; %d skipped (see above)\n", a.id.c_str(), ran,
+                skipped);
   } else {
     std::printf("%s: all %zu checks passed\n", a.id.c_str(), ran);
   }
@@ -290,8 +290,9 @@ void run_play(const PlayArgs& p) {
                      std::to_string(p.frame_ms));
   if (!p.run.empty()) return run_policy_play(p);
   if (a.id.empty())
-    throw InputError("env play: give --env ID to play a MinAtar game yourself, or --run RUN to "
-                     "watch a trained policy");
+    throw InputError(
+        "env play: give --env ID to play a MinAtar game yourself, or --run RUN to "
+        "watch a trained policy");
   const envs::EnvPtr env = a.make();
   const auto* game = dynamic_cast<const envs::MinAtarEnv*>(env.get());
   if (!game) throw InputError("env play: " + a.id + " is not a MinAtar game");
@@ -333,7 +334,8 @@ void add_env_command(CLI::App& app) {
 
   auto trace = std::make_shared<TraceArgs>();
   CLI::App* tr = env->add_subcommand(
-      "trace", "one JSON line for reset(seed) (t = 0), then one per step; --state applies after it");
+      "trace",
+      "one JSON line for reset(seed) (t = 0), then one per step; --state applies after it");
   add_env_args(tr, trace->env);
   tr->add_option("--state", trace->state,
                  "internal state v1,v2,... set after the reset row (classic control)")

@@ -278,7 +278,8 @@ Outcome check_state_round_trip(Env& env, const CheckOptions& opt) {
   } catch (const std::invalid_argument&) {
     res.ok = true;
     res.skipped = true;
-    res.detail = env.id() + " does not expose its internal state (Env::state(), which classic "
+    res.detail = env.id() +
+                 " does not expose its internal state (Env::state(), which classic "
                  "control implements), so there is no state to save, set and replay";
     return res;
   }

@@ -18,9 +18,9 @@ extern char** environ;
 namespace orthorl::testing {
 
 struct Output {
-  int status = -1;     // the exit status, or 128 + the signal that killed it
-  std::string out;     // stdout
-  std::string err;     // stderr
+  int status = -1;  // the exit status, or 128 + the signal that killed it
+  std::string out;  // stdout
+  std::string err;  // stderr
 };
 
 // program args... (found on PATH), in the directory cwd unless empty, stdin from /dev/null; its

@@ -17,8 +17,8 @@ TEST_CASE("env --help names the subcommands that exist") {
 }
 
 TEST_CASE("env trace starts with the reset observation at t = 0, then one row per step") {
-  const auto o = run_binary({"env", "trace", "--env", "CartPole-v1", "--actions", "1,0", "--seed",
-                             "5"});
+  const auto o =
+      run_binary({"env", "trace", "--env", "CartPole-v1", "--actions", "1,0", "--seed", "5"});
   REQUIRE(o.status == 0);
   const auto rows = lines(o.out);
   REQUIRE(rows.size() == 3);

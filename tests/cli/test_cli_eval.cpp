@@ -18,10 +18,27 @@ const std::string& trained_run() {
   static const std::string dir = [] {
     const std::string d = (fs::temp_directory_path() / "orthorl_cli_eval_run").string();
     fs::remove_all(d);
-    const auto o = run_binary({"train", "--preset", "cartpole-dqn", "--k", "2", "--seed", "3",
-                               "--steps", "3000", "--set", "learning_starts=500", "--set",
-                               "buffer_size=2000", "--set", "batch_size=32", "--set",
-                               "num_evals=3", "--set", "test_envs=8", "--out", d});
+    const auto o = run_binary({"train",
+                               "--preset",
+                               "cartpole-dqn",
+                               "--k",
+                               "2",
+                               "--seed",
+                               "3",
+                               "--steps",
+                               "3000",
+                               "--set",
+                               "learning_starts=500",
+                               "--set",
+                               "buffer_size=2000",
+                               "--set",
+                               "batch_size=32",
+                               "--set",
+                               "num_evals=3",
+                               "--set",
+                               "test_envs=8",
+                               "--out",
+                               d});
     REQUIRE_MESSAGE(o.status == 0, o.err);
     return d;
   }();
@@ -114,7 +131,8 @@ TEST_CASE("env play --run prints the trained policy's CartPole episode, one line
   for (int t = 1; t <= steps; ++t) {
     const std::string& row = rows[size_t(t - 1)];
     CHECK(row.rfind("t=" + std::to_string(t) + " action=", 0) == 0);
-    CHECK((row.find(" action=0 ") != std::string::npos || row.find(" action=1 ") != std::string::npos));
+    CHECK((row.find(" action=0 ") != std::string::npos ||
+           row.find(" action=1 ") != std::string::npos));
     CHECK(row.find(" return=" + std::to_string(t) + " ") != std::string::npos);
   }
   CHECK(rows.back().rfind("episode over (", 0) == 0);
@@ -139,11 +157,27 @@ TEST_CASE("env play refuses a bad --run, and --run with --env, with status 2") {
 TEST_CASE("env play --run draws a MinAtar frame per step of the trained policy") {
   const std::string d = (fs::temp_directory_path() / "orthorl_cli_play_breakout").string();
   fs::remove_all(d);
-  const auto trained = run_binary({"train", "--preset", "cartpole-dqn", "--set",
-                                   "env=Breakout-MinAtar", "--k", "2", "--steps", "1000", "--set",
-                                   "learning_starts=500", "--set", "buffer_size=1000", "--set",
-                                   "batch_size=16", "--set", "num_evals=1", "--set", "test_envs=2",
-                                   "--out", d});
+  const auto trained = run_binary({"train",
+                                   "--preset",
+                                   "cartpole-dqn",
+                                   "--set",
+                                   "env=Breakout-MinAtar",
+                                   "--k",
+                                   "2",
+                                   "--steps",
+                                   "1000",
+                                   "--set",
+                                   "learning_starts=500",
+                                   "--set",
+                                   "buffer_size=1000",
+                                   "--set",
+                                   "batch_size=16",
+                                   "--set",
+                                   "num_evals=1",
+                                   "--set",
+                                   "test_envs=2",
+                                   "--out",
+                                   d});
   REQUIRE_MESSAGE(trained.status == 0, trained.err);
   const auto o = run_binary({"env", "play", "--run", d});
   REQUIRE_MESSAGE(o.status == 0, o.err);
