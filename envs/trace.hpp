@@ -27,8 +27,8 @@ struct TraceStep {
 };
 
 // reset(seed) as row 0; set_state(state) unless state is empty; then step through actions, one
-// row each, stopping at the end of the episode. Every action is checked against the action space before any step; one
-// it refuses throws InputError (the actions are the user's).
+// row each, stopping at the end of the episode. Every action is checked against the action space
+// before any step; one it refuses throws InputError (the actions are the user's).
 std::vector<TraceStep> trace(Env& env, std::span<const double> state, std::span<const int> actions,
                              uint64_t seed = 0);
 // The same for a Box action space: one action of action_space().numel() floats after another.
