@@ -18,6 +18,8 @@
 #include "envs/random_policy.hpp"
 #include "envs/registry.hpp"
 #include "envs/trace.hpp"
+#include "rl/core/evaluator.hpp"
+#include "rl/experiments/presets.hpp"
 #include "tensor/error.hpp"
 
 namespace orthorl::cli {
@@ -118,7 +120,7 @@ void run_stats(StatsArgs a) {
   std::printf("%s\n", j.dump().c_str());
 }
 
-// env check: the checker's results, exit status 1 if any fails.
+// env check: the checker's results, exit status 1 if any fails; a skipped check says why.
 struct CheckArgs {
   EnvArgs env;
   uint64_t seed = 123;
@@ -130,15 +132,23 @@ void run_check(const CheckArgs& c) {
   envs::CheckOptions opt;
   opt.seed = c.seed;
   const std::vector<envs::CheckResult> results = envs::check_env(*env, opt);
-  int failed = 0;
+  int failed = 0, skipped = 0;
   for (const envs::CheckResult& r : results) {
-    std::printf("%-5s %s: %s\n", r.ok ? "ok" : "FAIL", r.name.c_str(), r.detail.c_str());
+    const char* status = !r.ok ? "FAIL" : r.skipped ? "skip" : "ok";
+    std::printf("%-5s %s: %s\n", status, r.name.c_str(), r.detail.c_str());
     failed += !r.ok;
+    skipped += r.skipped;
   }
+  const size_t ran = results.size() - size_t(skipped);
   if (failed > 0)
-    throw std::runtime_error(a.id + ": " + std::to_string(failed) + " of " +
-                             std::to_string(results.size()) + " checks failed");
-  std::printf("%s: all %zu checks passed\n", a.id.c_str(), results.size());
+    throw std::runtime_error(a.id + ": " + std::to_string(failed) + " of " + std::to_string(ran) +
+                             " checks failed");
+  if (skipped > 0) {
+    std::printf("%s: all %zu checks that apply passed; %d skipped (see above)\n", a.id.c_str(), ran,
+                skipped);
+  } else {
+    std::printf("%s: all %zu checks passed\n", a.id.c_str(), ran);
+  }
 }
 
 // The terminal in raw mode (no echo, no line buffering) for as long as this lives.
@@ -215,18 +225,74 @@ int agent_action(const envs::MinAtarEnv& env, Key key) {
   return 0;
 }
 
-// env play: a person plays a MinAtar game, one step per frame.
+// env play: a person plays a MinAtar game, one step per frame; or, with --run, the trained
+// policy of a run directory plays one episode of the run's env.
 struct PlayArgs {
   EnvArgs env;
+  std::string run;
   uint64_t seed = 0;
   int frame_ms = 150;
 };
+
+// The policy's episode: classic control prints one line per step; MinAtar draws a frame per
+// step, animated in place on a terminal and one after another otherwise.
+void run_policy_play(const PlayArgs& p) {
+  if (!p.env.id.empty() || !p.env.options.empty())
+    throw InputError("env play: --run plays the run's own env; drop --env and --option");
+  rl::SavedAgent saved = rl::restore_run(p.run);
+  const envs::EnvPtr env = rl::env_factory(saved.spec.run)();
+  const bool game = dynamic_cast<const envs::MinAtarEnv*>(env.get()) != nullptr;
+  const bool animate = game && isatty(STDOUT_FILENO);
+  const bool discrete = env->action_space().kind == envs::Space::Kind::kDiscrete;
+  const int o = int(env->observation_space().numel());
+  std::vector<float> obs(o);
+  Tensor batch(Shape{1, o});
+  rl::PolicyStep step;
+  env->reset(p.seed, obs);
+  const std::string title = env->id() + " played by " + p.run;
+  double ret = 0;
+  for (int t = 1;; ++t) {
+    // The policy's action on this observation, then the step.
+    std::copy(obs.begin(), obs.end(), batch.data());
+    saved.agent->evaluation_policy(batch, step);
+    std::string action;
+    envs::StepResult r;
+    if (discrete) {
+      action = std::to_string(step.actions[0]);
+      r = env->step(step.actions[0], obs);
+    } else {
+      const std::span<const float> box(step.box.data(), env->action_space().numel());
+      for (float v : box) action += (action.empty() ? "" : ",") + std::to_string(v);
+      r = env->step(box, obs);
+    }
+    ret += r.reward;
+    if (!game) {
+      std::printf("t=%d action=%s reward=%g return=%g %s\n", t, action.c_str(), r.reward, ret,
+                  env->render().c_str());
+    } else {
+      std::printf("%s%s  t=%d  action=%s  return=%g\n%s", animate ? "\x1b[H\x1b[2J" : "",
+                  title.c_str(), t, action.c_str(), ret, env->render().c_str());
+      std::fflush(stdout);
+      if (animate) ::usleep(useconds_t(p.frame_ms) * 1000);
+    }
+    if (r.done()) {
+      std::printf("episode over (%s) after %d steps, return %g\n",
+                  r.terminated ? "terminated" : "truncated", t, ret);
+      return;
+    }
+  }
+}
 
 void run_play(const PlayArgs& p) {
   const EnvArgs& a = p.env;
   if (p.frame_ms < 10 || p.frame_ms > 5000)
     throw InputError("env play: --frame-ms must be in [10, 5000], got " +
                      std::to_string(p.frame_ms));
+  if (!p.run.empty()) return run_policy_play(p);
+  if (a.id.empty())
+    throw InputError(
+        "env play: give --env ID to play a MinAtar game yourself, or --run RUN to "
+        "watch a trained policy");
   const envs::EnvPtr env = a.make();
   const auto* game = dynamic_cast<const envs::MinAtarEnv*>(env.get());
   if (!game) throw InputError("env play: " + a.id + " is not a MinAtar game");
@@ -261,15 +327,18 @@ void run_play(const PlayArgs& p) {
 }  // namespace
 
 void add_env_command(CLI::App& app) {
-  CLI::App* env = app.add_subcommand("env", "list, trace, measure, play and check environments");
+  CLI::App* env = app.add_subcommand("env", "list, trace, stats, play and check environments");
   env->require_subcommand(1);
 
   env->add_subcommand("list", "the registered ids with their spaces")->callback(run_list);
 
   auto trace = std::make_shared<TraceArgs>();
-  CLI::App* tr = env->add_subcommand("trace", "reset, set the state, step; one JSON line per step");
+  CLI::App* tr = env->add_subcommand(
+      "trace",
+      "one JSON line for reset(seed) (t = 0), then one per step; --state applies after it");
   add_env_args(tr, trace->env);
-  tr->add_option("--state", trace->state, "internal state v1,v2,... (classic control)")
+  tr->add_option("--state", trace->state,
+                 "internal state v1,v2,... set after the reset row (classic control)")
       ->delimiter(',');
   tr->add_option("--actions", trace->actions,
                  "actions a1,a2,...: indices, or a Box action's floats one action after another")
@@ -288,8 +357,13 @@ void add_env_command(CLI::App& app) {
   st->callback([stats] { run_stats(*stats); });
 
   auto play = std::make_shared<PlayArgs>();
-  CLI::App* pl = env->add_subcommand("play", "play a MinAtar game: arrows, space, q to quit");
-  add_env_args(pl, play->env);
+  CLI::App* pl = env->add_subcommand(
+      "play", "play a MinAtar game (arrows, space, q to quit), or watch a run's policy (--run)");
+  pl->add_option("--env", play->env.id, "environment id (see `orthorl env list`)");
+  pl->add_option("--option,-o", play->env.options, kOptionHelp);
+  pl->add_option("--run", play->run,
+                 "run directory: its trained policy plays one episode of the run's env (classic "
+                 "control: one line per step; MinAtar: a frame per step)");
   pl->add_option("--seed", play->seed, "reset seed")->capture_default_str();
   pl->add_option("--frame-ms", play->frame_ms, "milliseconds per step")->capture_default_str();
   pl->callback([play] { run_play(*play); });

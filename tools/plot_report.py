@@ -4,35 +4,22 @@
 Reads SWEEP_DIR/report.json (written by `orthorl report`, layout in rl/report.hpp) and writes
 into SWEEP_DIR, one panel per env:
   learning_curves.png   IQM eval return over env steps, 95% CI bands, one line per variant
-  final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band
-  effective_rank.png    IQM normalised effective rank over env steps, 95% CI bands
-Needs matplotlib (Debian: python3-matplotlib). When the python3 on PATH lacks it (a pyenv or a
-virtualenv in front of Debian's), the script re-runs itself under /usr/bin/python3 if that one
-differs. Exit status 3 when no matplotlib is found.
+  final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band,
+                        the recovery bar (the threshold a fixed k's IQM must reach) and each
+                        fixed k marked as recovering or not, so that k_min can be read off
+  effective_rank.png    IQM effective rank k_eff of h over env steps (the normalised rank times
+                        the bottleneck width, log scale), 95% CI bands: fixed-k variants sit
+                        near their own k instead of all at 1
+Needs matplotlib (Debian: python3-matplotlib): when the python3 on PATH lacks it, the script
+re-runs itself under Debian's /usr/bin/python3 (tools/plotting.py). Exit status 3 when no
+matplotlib is found, 2 for a directory without report.json.
 """
+import argparse
 import json
 import os
 import sys
 
-DEBIAN_PYTHON = "/usr/bin/python3"
-REEXEC_FLAG = "ORTHORL_PLOT_REEXEC"
-
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-except ImportError:
-    # Try Debian's interpreter once before giving up.
-    here = os.path.realpath(sys.executable)
-    if (os.path.exists(DEBIAN_PYTHON) and os.path.realpath(DEBIAN_PYTHON) != here
-            and not os.environ.get(REEXEC_FLAG)):
-        os.environ[REEXEC_FLAG] = "1"
-        os.execv(DEBIAN_PYTHON, [DEBIAN_PYTHON, os.path.abspath(__file__)] + sys.argv[1:])
-    sys.stderr.write("plot_report.py: matplotlib and numpy are not installed for %s "
-                     "(Debian: apt-get install python3-matplotlib)\n" % sys.executable)
-    sys.exit(3)
+from plotting import np, plt
 
 DPI = 100
 PANEL = (5.0, 3.6)  # inches per env panel
@@ -68,7 +55,8 @@ def panels(n):
     return fig, axes[0]
 
 
-def plot_curves(report, key, ylabel, path, ylim=None):
+def plot_curves(report, key, ylabel, path, ylim=None, scale=None):
+    """One panel per env; scale(c) multiplies a curve's values (and sets a log2 axis)."""
     envs = report["envs"]
     fig, axes = panels(len(envs))
     for ax, env in zip(axes, envs):
@@ -78,6 +66,8 @@ def plot_curves(report, key, ylabel, path, ylim=None):
             x = values(c["env_steps"])
             y = c[key]
             mid, lo, hi = values(y["iqm"]), values(y["ci_low"]), values(y["ci_high"])
+            if scale:
+                mid, lo, hi = mid * scale(c), lo * scale(c), hi * scale(c)
             s = style[c["variant"]]
             ax.plot(x, mid, label="%s (n=%d)" % (label(c), c["n_seeds"]), **s)
             ax.fill_between(x, lo, hi, color=s["color"], alpha=0.15, linewidth=0)
@@ -86,11 +76,23 @@ def plot_curves(report, key, ylabel, path, ylim=None):
         ax.set_ylabel(ylabel)
         if ylim:
             ax.set_ylim(*ylim)
+        if scale:
+            ax.set_yscale("log", base=2)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
+
+
+def plot_effective_rank(report, path):
+    """k_eff = normalised rank x width when report.json has every width; else the normalised."""
+    if all(c.get("bottleneck_width") for c in report["curves"]):
+        plot_curves(report, "normalized_effective_rank", "IQM effective rank k_eff of h", path,
+                    scale=lambda c: c["bottleneck_width"])
+    else:
+        plot_curves(report, "normalized_effective_rank", "IQM normalised effective rank", path,
+                    ylim=(0, 1.05))
 
 
 def plot_final_vs_k(report, path):
@@ -111,7 +113,20 @@ def plot_final_vs_k(report, path):
             err = np.array([[r["iqm"] - r["ci_low"] for r in pr],
                             [r["ci_high"] - r["iqm"] for r in pr]])
             ax.errorbar(k, mid, yerr=err, marker="o", capsize=3, label=projection)
-        k_min = report["k_min"].get(env, {}).get("k_min")
+        # The recovery bar, and which fixed k clear it (both rules: report.json "recovery_rule").
+        rule = report["k_min"].get(env, {})
+        if rule.get("threshold") is not None:
+            ax.axhline(rule["threshold"], color="tab:green", linestyle="--", linewidth=1,
+                       label="recovery bar %.4g" % rule["threshold"])
+        hits = [c for c in rule.get("candidates", []) if c["recovers"]]
+        misses = [c for c in rule.get("candidates", []) if not c["recovers"]]
+        if hits:
+            ax.plot([c["k"] for c in hits], [c["iqm"] for c in hits], "o", markersize=11,
+                    markerfacecolor="none", markeredgecolor="tab:green", label="recovers")
+        if misses:
+            ax.plot([c["k"] for c in misses], [c["iqm"] for c in misses], "x", markersize=9,
+                    color="tab:red", label="does not recover")
+        k_min = rule.get("k_min")
         if k_min is not None:
             ax.axvline(k_min, color="grey", linestyle=":", label="k_min = %d" % k_min)
         if ks:
@@ -129,10 +144,13 @@ def plot_final_vs_k(report, path):
 
 
 def main(argv):
-    if len(argv) != 2:
-        sys.stderr.write("usage: plot_report.py SWEEP_DIR\n")
-        return 2
-    sweep = argv[1]
+    parser = argparse.ArgumentParser(
+        prog="plot_report.py", description=__doc__.split("\n")[0],
+        epilog="Writes learning_curves.png, final_iqm_vs_k.png and effective_rank.png into "
+               "SWEEP_DIR.")
+    parser.add_argument("sweep", metavar="SWEEP_DIR",
+                        help="a sweep directory holding report.json (from `orthorl report`)")
+    sweep = parser.parse_args(argv[1:]).sweep
     report_path = os.path.join(sweep, "report.json")
     if not os.path.exists(report_path):
         sys.stderr.write("plot_report.py: %s is missing: run `orthorl report %s` first\n"
@@ -145,9 +163,7 @@ def main(argv):
         ("learning_curves.png",
          lambda p: plot_curves(report, "eval_return", "IQM eval return", p)),
         ("final_iqm_vs_k.png", lambda p: plot_final_vs_k(report, p)),
-        ("effective_rank.png",
-         lambda p: plot_curves(report, "normalized_effective_rank",
-                               "IQM normalised effective rank", p, ylim=(0, 1.05))),
+        ("effective_rank.png", lambda p: plot_effective_rank(report, p)),
     ]:
         # Draw into a temporary file, then rename: never a torn PNG.
         path = os.path.join(sweep, name)

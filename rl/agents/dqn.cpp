@@ -183,14 +183,26 @@ void DqnAgent::archive(Archive& ar) {
   ar("envs", envs_);
 }
 
-TrainResult train_dqn(const DqnExperiment& c, uint64_t seed, const TrainOptions& options) {
-  validate(c);
+namespace {
+// The run of a validated config, with the schedules it follows in env steps.
+RunSpec run_spec(const DqnExperiment& c, uint64_t seed) {
   const DqnSchedule s = schedule(c);
   const nlohmann::json followed = {{"learning_starts", s.learning_starts},
                                    {"epsilon_anneal_time", s.epsilon_anneal_time}};
-  Run run({"dqn", c.to_json(), seed, c.run, c.network, followed}, options);
+  return {"dqn", c.to_json(), seed, c.run, c.network, followed};
+}
+}  // namespace
+
+TrainResult train_dqn(const DqnExperiment& c, uint64_t seed, const TrainOptions& options) {
+  validate(c);
+  Run run(run_spec(c, seed), options);
   DqnAgent agent(c, seed);
   return run.train(agent);
+}
+
+SavedAgent restore_dqn(const DqnExperiment& c, uint64_t seed, const std::string& run_dir) {
+  validate(c);
+  return restore_agent(run_spec(c, seed), std::make_unique<DqnAgent>(c, seed), run_dir);
 }
 
 }  // namespace orthorl::rl

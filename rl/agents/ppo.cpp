@@ -283,16 +283,28 @@ void PpoAgent::archive(Archive& ar) {
   ar("net", net_)("adam", adam_)("rng", rng_)("envs", envs_);
 }
 
-TrainResult train_ppo(const PpoExperiment& c, uint64_t seed, const TrainOptions& options) {
-  validate(c);
-  // What runs: whole rollouts of num_envs x num_steps env steps, enough to cover the budget.
+namespace {
+// The run of a validated config: whole rollouts of num_envs x num_steps env steps, enough to
+// cover the budget.
+RunSpec run_spec(const PpoExperiment& c, uint64_t seed) {
   const int64_t rollout = int64_t(c.run.num_envs) * c.algo.num_steps;
   const int64_t iterations = (c.run.total_timesteps + rollout - 1) / rollout;
   const nlohmann::json followed = {
       {"rollout", rollout}, {"iterations", iterations}, {"env_steps", iterations * rollout}};
-  Run run({"ppo", c.to_json(), seed, c.run, c.network, followed}, options);
+  return {"ppo", c.to_json(), seed, c.run, c.network, followed};
+}
+}  // namespace
+
+TrainResult train_ppo(const PpoExperiment& c, uint64_t seed, const TrainOptions& options) {
+  validate(c);
+  Run run(run_spec(c, seed), options);
   PpoAgent agent(c, seed);
   return run.train(agent);
+}
+
+SavedAgent restore_ppo(const PpoExperiment& c, uint64_t seed, const std::string& run_dir) {
+  validate(c);
+  return restore_agent(run_spec(c, seed), std::make_unique<PpoAgent>(c, seed), run_dir);
 }
 
 }  // namespace orthorl::rl

@@ -124,4 +124,7 @@ class PpoAgent : public Agent {
 // A PPO run: validates the config, prepares the run directory and trains (rl/core/run.hpp).
 TrainResult train_ppo(const PpoExperiment& config, uint64_t seed, const TrainOptions& options);
 
+// The PPO agent of a run directory, read back from its checkpoint (rl/core/run.hpp).
+SavedAgent restore_ppo(const PpoExperiment& config, uint64_t seed, const std::string& run_dir);
+
 }  // namespace orthorl::rl

@@ -1,5 +1,7 @@
 #include "rl/experiments/presets.hpp"
 
+#include <filesystem>
+
 #include "rl/agents/dqn.hpp"
 #include "rl/agents/ppo.hpp"
 #include "rl/core/overrides.hpp"
@@ -23,9 +25,10 @@ Preset ppo_preset(const char* name, const std::string& env) {
 }
 
 // One agent's table entry: its typed config parsed from the flat one, validated, trained; its
-// keys' docs and its can-never-learn warnings.
+// keys' docs, its can-never-learn warnings, and the agent read back from a run directory.
 template <typename Experiment,
-          TrainResult (*Train)(const Experiment&, uint64_t, const TrainOptions&)>
+          TrainResult (*Train)(const Experiment&, uint64_t, const TrainOptions&),
+          SavedAgent (*Restore)(const Experiment&, uint64_t, const std::string&)>
 AgentEntry agent_entry(const char* name) {
   return {name,
           [](const nlohmann::json& flat) {
@@ -39,13 +42,16 @@ AgentEntry agent_entry(const char* name) {
           Experiment::key_docs,
           [](const nlohmann::json& flat) {
             return learning_warnings(Experiment::from_json(flat));
+          },
+          [](const nlohmann::json& flat, uint64_t seed, const std::string& run_dir) {
+            return Restore(Experiment::from_json(flat), seed, run_dir);
           }};
 }
 
 const std::vector<AgentEntry>& agents() {
   static const std::vector<AgentEntry> table = {
-      agent_entry<DqnExperiment, train_dqn>("dqn"),
-      agent_entry<PpoExperiment, train_ppo>("ppo"),
+      agent_entry<DqnExperiment, train_dqn, restore_dqn>("dqn"),
+      agent_entry<PpoExperiment, train_ppo, restore_ppo>("ppo"),
   };
   return table;
 }
@@ -145,6 +151,18 @@ ResolvedConfig resolve_config(const ConfigRequest& request) {
   // 4. Parse and validate.
   r.config = agent.canonical(flat);
   return r;
+}
+
+SavedAgent restore_run(const std::string& run_dir) {
+  const std::string file = run_dir + "/config.json";
+  if (!std::filesystem::is_directory(run_dir) || !std::filesystem::exists(file))
+    throw InputError(run_dir + " is not a run directory (no " + file + "); expected a directory "
+                     "that `orthorl train --out` or a sweep wrote");
+  const ResolvedConfig c = resolve_config({"", file, {}});
+  if (!c.seed)
+    throw InputError(file + " is not a run's config.json (it holds no seed); expected the one "
+                     "`orthorl train` writes");
+  return find_agent(c.agent).restore(c.config, *c.seed, run_dir);
 }
 
 }  // namespace orthorl::rl

@@ -45,6 +45,8 @@ struct AgentEntry {
   std::vector<KeyDoc> (*keys)();
   // Why a canonical config can never learn (one sentence each; empty if it can).
   std::vector<std::string> (*warnings)(const nlohmann::json& flat);
+  // The agent of a run directory with this config and seed, read back from its checkpoint.
+  SavedAgent (*restore)(const nlohmann::json& flat, uint64_t seed, const std::string& run_dir);
 };
 const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
 
@@ -61,5 +63,9 @@ struct ResolvedConfig {
 };
 
 ResolvedConfig resolve_config(const ConfigRequest& request);
+
+// The trained agent of a run directory: its config.json's agent, config and seed, and its
+// checkpoint. InputError naming the directory when it is not a run's.
+SavedAgent restore_run(const std::string& run_dir);
 
 }  // namespace orthorl::rl

@@ -1,8 +1,8 @@
-// Running the orthorl binary from a test with its stdout and stderr kept apart, as a user's
-// shell would redirect them to files.
+// Runs the orthorl binary under test (ORTHORL_BINARY), or another program such as a script of
+// tools/, as a user would, with its stdout and stderr kept apart: what a CLI test of one command
+// needs. Paths come from the test process's scratch directory (tests/scratch.hpp).
 #pragma once
 
-#include <doctest/doctest.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -11,47 +11,67 @@
 #include <string>
 #include <vector>
 
+#include "tests/scratch.hpp"
 #include "tensor/atomic_file.hpp"
 
 extern char** environ;
 
 namespace orthorl::testing {
 
-struct BinaryResult {
-  int code = -1;    // exit status, or 128 + the signal that killed it
+struct Output {
+  int status = -1;  // the exit status, or 128 + the signal that killed it
   std::string out;  // stdout
   std::string err;  // stderr
 };
 
-// Runs `orthorl args...` to its end, stdout and stderr into files next to `scratch`.
-inline BinaryResult run_binary(const std::vector<std::string>& args, const std::string& scratch) {
-  std::vector<std::string> all = {ORTHORL_BINARY};
+// program args... (found on PATH), in the directory cwd unless empty, stdin from /dev/null; its
+// output goes through files in the scratch directory.
+inline Output run_program(const std::string& program, const std::vector<std::string>& args,
+                          const std::string& cwd = "") {
+  const std::string out = scratch_path("program.stdout"), err = scratch_path("program.stderr");
+  std::vector<std::string> all = {program};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const std::string out = scratch + ".stdout", err = scratch + ".stderr";
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
   pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, all[0].c_str(), &fa, nullptr, argv.data(), environ) == 0);
+  Output o;
+  const int spawned = posix_spawnp(&pid, all[0].c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
+  if (spawned != 0) return o;
   int status = 0;
   ::waitpid(pid, &status, 0);
-  BinaryResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = read_file(out);
-  r.err = read_file(err);
-  return r;
+  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  o.out = read_file(out);
+  o.err = read_file(err);
+  return o;
 }
 
-// A fresh scratch path in the temporary directory.
-inline std::string scratch_dir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("orthorl_cli_" + name);
-  std::filesystem::remove_all(p);
-  return p.string();
+// orthorl args...
+inline Output run_binary(const std::vector<std::string>& args) {
+  return run_program(ORTHORL_BINARY, args);
 }
+
+// The lines of a text, without their newlines.
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start < text.size()) {
+    const size_t end = text.find('\n', start);
+    out.push_back(text.substr(start, end == std::string::npos ? end : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+// A fresh scratch path for a test's run directory or files (scratch_path, "cli_" + name).
+inline std::string scratch_dir(const std::string& name) { return scratch_path("cli_" + name); }
 
 }  // namespace orthorl::testing

@@ -16,6 +16,7 @@
 
 #include "../rl/run_compare.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tests/scratch.hpp"
 
 extern char** environ;
 
@@ -27,9 +28,7 @@ using orthorl::testing::state_without_wall;
 namespace {
 
 std::string tmpdir(const std::string& name) {
-  const auto p = fs::temp_directory_path() / ("orthorl_cli_" + name);
-  fs::remove_all(p);
-  return p.string();
+  return orthorl::testing::scratch_path("cli_" + name);
 }
 
 // Starts the binary with args, its output appended to log; returns the pid.

@@ -8,11 +8,10 @@
 #include "rl/experiments/presets.hpp"
 
 using orthorl::testing::run_binary;
-using orthorl::testing::scratch_dir;
 
 TEST_CASE("train --help lists every key with its default, a description and its source") {
-  const auto r = run_binary({"train", "--help"}, scratch_dir("help"));
-  REQUIRE(r.code == 0);
+  const auto r = run_binary({"train", "--help"});
+  REQUIRE(r.status == 0);
   const orthorl::rl::Preset& p = orthorl::rl::find_preset("cartpole-dqn");
   for (auto it = p.config.begin(); it != p.config.end(); ++it) {
     CAPTURE(it.key());

@@ -30,8 +30,8 @@ const std::regex kTrainResult(
 
 TEST_CASE("train redirected to a file prints a plain progress line every tenth of the run") {
   const std::string out = scratch_dir("progress_train");
-  const auto r = run_binary(tiny_train(out), out);
-  REQUIRE(r.code == 0);
+  const auto r = run_binary(tiny_train(out));
+  REQUIRE(r.status == 0);
   CHECK(std::regex_match(r.out, kTrainResult));
   CHECK(r.err.find('\r') == std::string::npos);
   CHECK(r.err.find('\x1b') == std::string::npos);
@@ -47,8 +47,8 @@ TEST_CASE("train --quiet prints no progress and the same stdout") {
   const std::string out = scratch_dir("progress_quiet");
   auto args = tiny_train(out);
   args.push_back("--quiet");
-  const auto r = run_binary(args, out);
-  REQUIRE(r.code == 0);
+  const auto r = run_binary(args);
+  REQUIRE(r.status == 0);
   CHECK(std::regex_match(r.out, kTrainResult));
   CHECK(r.err.empty());
 }
@@ -58,8 +58,8 @@ TEST_CASE("a sweep redirected to a file prints a line as each run ends; --quiet 
   std::vector<std::string> sweep = {"sweep", "--k", "none,2", "--seeds", "1", "--steps", "2000",
                                     "--set", "num_evals=2", "--set", "test_envs=2", "--set",
                                     "buffer_size=500", "--jobs", "2", "--out", out};
-  auto r = run_binary(sweep, out);
-  REQUIRE(r.code == 0);
+  auto r = run_binary(sweep);
+  REQUIRE(r.status == 0);
   CHECK(r.out.find("2 runs, 0 already finished, 2 finished now") != std::string::npos);
   CHECK(r.err.find('\r') == std::string::npos);
   const std::regex line("sweep " + out +
@@ -69,8 +69,8 @@ TEST_CASE("a sweep redirected to a file prints a line as each run ends; --quiet 
   CHECK(r.err.find("2/2 done, 0 running") != std::string::npos);
   // A rerun skips both, quietly: stdout says so, stderr holds nothing.
   sweep.push_back("--quiet");
-  r = run_binary(sweep, out);
-  REQUIRE(r.code == 0);
+  r = run_binary(sweep);
+  REQUIRE(r.status == 0);
   CHECK(r.out.find("2 already finished") != std::string::npos);
   CHECK(r.err.empty());
 }

@@ -42,8 +42,8 @@ nlohmann::json schedule_of(const std::string& dir) {
 
 TEST_CASE("--steps scales the epsilon anneal and learning starts, and config.json says so") {
   const std::string out = scratch_dir("scaled");
-  const auto r = run_binary(short_run(out, "20000"), out);
-  REQUIRE(r.code == 0);
+  const auto r = run_binary(short_run(out, "20000"));
+  REQUIRE(r.status == 0);
   // Half of 20,000 steps anneals epsilon to its final value; learning starts at 2% of them.
   CHECK(last_value(out, "epsilon") == doctest::Approx(0.05));
   CHECK(schedule_of(out) == nlohmann::json{{"learning_starts", 400},
@@ -55,7 +55,7 @@ TEST_CASE("a schedule set in env steps overrides the fraction") {
   const std::string out = scratch_dir("absolute");
   auto args = short_run(out, "20000");
   args.insert(args.end(), {"--set", "epsilon_anneal_time=40000", "--set", "learning_starts=0"});
-  REQUIRE(run_binary(args, out).code == 0);
+  REQUIRE(run_binary(args).status == 0);
   CHECK(last_value(out, "epsilon") == doctest::Approx(1.0 - 0.95 * 0.5));
   CHECK(schedule_of(out) == nlohmann::json{{"learning_starts", 0},
                                            {"epsilon_anneal_time", 40000}});
@@ -67,23 +67,23 @@ TEST_CASE("a schedule set in env steps overrides the fraction") {
 TEST_CASE("a run that can never learn is warned about, and refused under --strict") {
   const std::string out = scratch_dir("never");
   // 500 steps: the default replay buffer (10,000) is larger than the run.
-  auto r = run_binary(short_run(out, "500"), out);
-  CHECK(r.code == 0);
+  auto r = run_binary(short_run(out, "500"));
+  CHECK(r.status == 0);
   CHECK(r.err.find("warning: the replay buffer (buffer_size = 10000) is larger than the run") !=
         std::string::npos);
   // Learning set to start at the last step: it never learns.
   auto args = short_run(out, "500");
   args.insert(args.end(), {"--set", "learning_starts=500", "--set", "buffer_size=200",
                            "--strict", "--force"});
-  r = run_binary(args, out);
-  CHECK(r.code == 2);
+  r = run_binary(args);
+  CHECK(r.status == 2);
   CHECK(r.err.find("--strict: the run never learns: learning_starts = 500 is at or after its "
                    "last step") != std::string::npos);
   CHECK(std::filesystem::exists(out + "/summary.json"));  // refused before --force discarded it
   // Under --strict, a run that can learn trains as before.
   args = short_run(out, "2000");
   args.insert(args.end(), {"--set", "buffer_size=1000", "--strict", "--force"});
-  CHECK(run_binary(args, out).code == 0);
+  CHECK(run_binary(args).status == 0);
 }
 
 TEST_CASE("a sweep warns once per cell that can never learn, and --strict refuses the grid") {
@@ -93,13 +93,13 @@ TEST_CASE("a sweep warns once per cell that can never learn, and --strict refuse
                                     "--out", out};
   auto strict = sweep;
   strict.push_back("--strict");
-  auto r = run_binary(strict, out);
-  CHECK(r.code == 2);
+  auto r = run_binary(strict);
+  CHECK(r.status == 2);
   CHECK(r.err.find("sweep --strict: the cell CartPole-v1/none: the replay buffer (buffer_size = "
                    "10000) is larger than the run") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(out + "/sweep.json"));  // refused before it started
-  r = run_binary(sweep, out);
-  CHECK(r.code == 0);
+  r = run_binary(sweep);
+  CHECK(r.status == 0);
   // One warning per cell (2), not per run (4).
   size_t warnings = 0;
   for (size_t at = r.err.find("warning:"); at != std::string::npos;

@@ -9,7 +9,6 @@
 #include "tensor/gemm.hpp"
 
 using orthorl::testing::run_binary;
-using orthorl::testing::scratch_dir;
 
 namespace {
 
@@ -30,9 +29,8 @@ std::string git(const std::string& args) {
 }  // namespace
 
 TEST_CASE("--version prints the version, commit, GEMM backend, compiler and build type") {
-  const std::string scratch = scratch_dir("version");
-  const auto r = run_binary({"--version"}, scratch);
-  CHECK(r.code == 0);
+  const auto r = run_binary({"--version"});
+  CHECK(r.status == 0);
   CHECK(r.err.empty());
   CHECK(std::regex_search(r.out, std::regex("^orthorl [0-9]+\\.[0-9]+\\.[0-9]+\n")));
   std::smatch m;

@@ -7,15 +7,16 @@
 #include "rl/core/overrides.hpp"
 #include "rl/experiments/presets.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tests/scratch.hpp"
 
 using namespace orthorl;
 using namespace orthorl::rl;
 
 namespace {
 std::string temp_file(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("orthorl_config_" + name);
-  atomic_write_file(p.string(), text);
-  return p.string();
+  const std::string p = orthorl::testing::scratch_path("config_" + name);
+  atomic_write_file(p, text);
+  return p;
 }
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include "tensor/archive.hpp"
 #include "run_compare.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tests/scratch.hpp"
 
 using namespace orthorl;
 using namespace orthorl::rl;
@@ -77,9 +78,7 @@ std::vector<float> targets_of_three_steps(bool truncate, double gamma) {
 }
 
 std::string tmpdir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("orthorl_dqn_" + name);
-  std::filesystem::remove_all(p);
-  return p.string();
+  return orthorl::testing::scratch_path("dqn_" + name);
 }
 
 DqnExperiment tiny_config() {

@@ -9,6 +9,7 @@
 #include "rl/experiments/presets.hpp"
 #include "run_compare.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tests/scratch.hpp"
 
 using namespace orthorl;
 using namespace orthorl::rl;
@@ -18,9 +19,7 @@ using orthorl::testing::state_without_wall;
 namespace {
 
 std::string tmpdir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("orthorl_ppo_" + name);
-  std::filesystem::remove_all(p);
-  return p.string();
+  return orthorl::testing::scratch_path("ppo_" + name);
 }
 
 // The minatar-ppo preset on Breakout, shrunk: 8 envs x 16 steps, 6 iterations, 3 evaluations.

@@ -12,6 +12,7 @@
 #include "run_compare.hpp"
 #include "tensor/atomic_file.hpp"
 #include "tensor/gemm.hpp"
+#include "tests/scratch.hpp"
 
 using namespace orthorl;
 using namespace orthorl::rl;
@@ -43,9 +44,7 @@ void check_unchanged(const std::string& name, const std::string& preset,
             << "): not compared; tools/record_regression.sh records it");
     return;
   }
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / ("orthorl_regression_" + name)).string();
-  std::filesystem::remove_all(dir);
+  const std::string dir = orthorl::testing::scratch_path("regression_" + name);
   const ResolvedConfig c = resolve_config({preset, "", overrides});
   find_agent(c.agent).train(c.config, 0, TrainOptions{dir});
   CHECK(testing::metrics_without_wall(dir) == testing::metrics_without_wall(data));

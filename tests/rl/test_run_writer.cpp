@@ -5,16 +5,16 @@
 #include "rl/core/run_lock.hpp"
 #include "rl/core/run_writer.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tests/scratch.hpp"
 
 using namespace orthorl;
 using namespace orthorl::rl;
 
 namespace {
 std::string tmpdir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("orthorl_run_writer_" + name);
-  std::filesystem::remove_all(p);
+  const std::string p = orthorl::testing::scratch_path("run_writer_" + name);
   std::filesystem::create_directories(p);
-  return p.string();
+  return p;
 }
 
 MetricsRow row(double steps, double ret) {
