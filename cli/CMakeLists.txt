@@ -1,12 +1,17 @@
-add_executable(orthorl
-  main.cpp
+# The command as a library (cli/app.hpp), so that a program with its own agent offers the same
+# subcommands, and the orthorl binary that calls it.
+add_library(orthorl_cli
+  app.cpp
   cmd_env.cpp
   cmd_train.cpp
   cmd_sweep.cpp
   cmd_report.cpp
   cmd_demo.cpp
   cmd_theory.cpp)
-target_include_directories(orthorl PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(orthorl PRIVATE orthorl::rl orthorl::envs orthorl::theory CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_library(orthorl::cli ALIAS orthorl_cli)
+target_link_libraries(orthorl_cli PUBLIC orthorl::rl orthorl::envs orthorl::theory
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 # tools/ (plot_report.py) is found relative to the source tree.
-target_compile_definitions(orthorl PRIVATE ORTHORL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(orthorl_cli PRIVATE ORTHORL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(orthorl main.cpp)
+target_link_libraries(orthorl PRIVATE orthorl::cli)

@@ -1,5 +1,7 @@
 #include "rl/experiments/presets.hpp"
 
+#include <stdexcept>
+
 #include "rl/agents/dqn.hpp"
 #include "rl/core/overrides.hpp"
 #include "tensor/atomic_file.hpp"
@@ -14,8 +16,8 @@ nlohmann::json dqn_preset(const std::string& env) {
   return c.to_json();
 }
 
-const std::vector<AgentEntry>& agents() {
-  static const std::vector<AgentEntry> table = {
+std::vector<AgentEntry>& agents() {
+  static std::vector<AgentEntry> table = {
       {"dqn",
        [](const nlohmann::json& flat) {
          const DqnExperiment c = DqnExperiment::from_json(flat);
@@ -29,16 +31,34 @@ const std::vector<AgentEntry>& agents() {
   return table;
 }
 
-}  // namespace
-
-const std::vector<Preset>& presets() {
-  static const std::vector<Preset> table = {
+std::vector<Preset>& preset_table() {
+  static std::vector<Preset> table = {
       {"cartpole-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
        dqn_preset("CartPole-v1")},
       {"acrobot-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
        dqn_preset("Acrobot-v1")},
   };
   return table;
+}
+
+}  // namespace
+
+const std::vector<Preset>& presets() { return preset_table(); }
+
+void register_agent(AgentEntry agent, const std::vector<Preset>& agent_presets) {
+  for (const AgentEntry& a : agents())
+    if (a.name == agent.name)
+      throw std::logic_error("register_agent: agent '" + a.name + "' exists");
+  for (const Preset& p : agent_presets) {
+    if (p.agent != agent.name)
+      throw std::logic_error("register_agent: preset '" + p.name + "' names agent '" + p.agent +
+                             "', not '" + agent.name + "'");
+    for (const Preset& q : presets())
+      if (q.name == p.name)
+        throw std::logic_error("register_agent: preset '" + p.name + "' exists");
+  }
+  agents().push_back(std::move(agent));
+  preset_table().insert(preset_table().end(), agent_presets.begin(), agent_presets.end());
 }
 
 std::string preset_names() {

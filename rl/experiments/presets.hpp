@@ -44,6 +44,12 @@ struct AgentEntry {
 };
 const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
 
+// Adds an agent defined outside this library, with its presets, to the two tables, so that
+// train, sweep and report (and a program's own copy of the command, cli/app.hpp) run it as
+// they run DQN (examples/05_reinforce.cpp). Call it before anything reads the tables; a name
+// that is already taken, or a preset naming another agent, is refused.
+void register_agent(AgentEntry agent, const std::vector<Preset>& agent_presets);
+
 struct ConfigRequest {
   std::string preset;                  // a preset name; may be empty with a run's config.json
   std::string config_file;             // --config FILE, or empty

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "../rl/run_compare.hpp"
+#include "process.hpp"
 #include "tensor/atomic_file.hpp"
 
 extern char** environ;
@@ -23,6 +24,8 @@ namespace fs = std::filesystem;
 using orthorl::read_file;
 using orthorl::testing::metrics_without_wall;
 using orthorl::testing::state_without_wall;
+using orthorl::testing::wait_exit;
+using orthorl::testing::wait_for;
 
 namespace {
 
@@ -34,25 +37,7 @@ std::string tmpdir(const std::string& name) {
 
 // Starts the binary with args, its output appended to log; returns the pid.
 pid_t start(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<std::string> all = {ORTHORL_BINARY};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, all[0].c_str(), &fa, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&fa);
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return orthorl::testing::start_process(ORTHORL_BINARY, args, log);
 }
 
 int run(const std::vector<std::string>& args, const std::string& log = "/dev/null") {
@@ -64,15 +49,6 @@ std::vector<std::string> train_args(const std::string& out, const std::string& s
           "--set", "learning_starts=1000", "--set", "buffer_size=3000", "--set", "batch_size=32",
           "--set", "epsilon_anneal_time=5000", "--set", "num_evals=20", "--set", "test_envs=8",
           "--set", "checkpoint_every_evals=1", "--out", out};
-}
-
-bool wait_for(const std::function<bool()>& cond, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (cond()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return false;
 }
 
 }  // namespace

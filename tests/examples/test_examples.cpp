@@ -1,0 +1,201 @@
+// The teaching examples (examples/), run as a reader runs them: each must exit 0, print every
+// claim it is known to make, and each printed claim must hold when re-read from the printed
+// numbers. The output that docs/tutorial.md quotes must be what the programs print now.
+#include <doctest/doctest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../cli/process.hpp"
+#include "../rl/run_compare.hpp"
+#include "tensor/atomic_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace testing = orthorl::testing;
+
+namespace {
+
+// A fresh directory under the system's temporary directory.
+std::string tmpdir(const std::string& name) {
+  const auto p = fs::temp_directory_path() / ("orthorl_example_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+struct Output {
+  std::string text;  // stdout
+  int status = -1;   // exit status
+};
+
+// Runs `binary args` through the shell, stderr discarded, and returns its stdout and status.
+Output run(const std::string& binary, const std::string& args = "") {
+  Output out;
+  FILE* p = ::popen((binary + " " + args + " 2>/dev/null").c_str(), "r");
+  REQUIRE(p != nullptr);
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.text.append(buf, n);
+  const int s = ::pclose(p);
+  out.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return out;
+}
+
+std::string example(const std::string& name) {
+  return std::string(ORTHORL_EXAMPLES_DIR) + "/" + name;
+}
+
+// Every "claim <name>: <value> <= <bound>  holds|FAILS" line: its name, after re-checking the
+// relation on the printed numbers and the printed verdict against it.
+std::vector<std::string> checked_claims(const std::string& text) {
+  static const std::regex line(R"(claim (.+): (\S+) (<=|>=) (\S+)  (holds|FAILS))");
+  std::vector<std::string> names;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) {
+    std::smatch m;
+    if (!std::regex_match(l, m, line)) continue;
+    const double value = std::stod(m[2]), bound = std::stod(m[4]);
+    const bool holds = m[3] == "<=" ? value <= bound : value >= bound;
+    INFO(l);
+    CHECK(holds);
+    CHECK(m[5] == "holds");
+    names.push_back(m[1]);
+  }
+  return names;
+}
+
+// Runs an example and checks that it makes exactly these claims and that every one holds.
+void check_example(const std::string& name, const std::vector<std::string>& claims) {
+  const Output out = run(example(name));
+  INFO(out.text);
+  CHECK(out.status == 0);
+  CHECK(checked_claims(out.text) == claims);
+}
+
+// The blocks docs/tutorial.md quotes after "<!-- output of NAME -->", each a ```text fence.
+std::vector<std::pair<std::string, std::string>> tutorial_quotes() {
+  const std::string doc = orthorl::read_file(ORTHORL_TUTORIAL);
+  static const std::regex quote(R"(<!-- output of (\S+) -->\n```text\n([^`]*)```)");
+  std::vector<std::pair<std::string, std::string>> out;
+  for (std::sregex_iterator it(doc.begin(), doc.end(), quote), end; it != end; ++it)
+    out.emplace_back((*it)[1], (*it)[2]);
+  return out;
+}
+
+}  // namespace
+
+// The learning check of REINFORCE: env steps per seed, and the median final return it needs.
+constexpr int kLearnSteps = 50000;
+constexpr double kLearnedReturn = 100;
+
+TEST_CASE("example 01_tape: every gradient matches its closed form and gradcheck") {
+  check_example("01_tape", {"dW = x^T dpre", "db = sum_rows dpre", "dx = dpre W^T",
+                            "gradcheck max error", "gradcheck max |grad|"});
+}
+
+TEST_CASE("example 02_bottleneck: dW = (dL/dA) B^T, and B takes a gradient only when trainable") {
+  check_example("02_bottleneck",
+                {"dz = dh B^T", "dW = phi^T dz", "dW = (dL/dA) B^T",
+                 "dW has rank k: singular value k+1", "B receives nothing in mode fixed: |dB|",
+                 "dB = z^T dh", "dW is the same in both modes", "a trained B leaves B^T B = I"});
+}
+
+TEST_CASE("example 02_bottleneck --dot writes the tape as Graphviz dot") {
+  const std::string path = tmpdir("tape.dot");
+  REQUIRE(run(example("02_bottleneck"), "--dot " + path).status == 0);
+  const std::string dot = orthorl::read_file(path);
+  CHECK(dot.rfind("digraph tape {", 0) == 0);
+  CHECK(dot.find("matmul") != std::string::npos);
+}
+
+TEST_CASE("example 03_trainability: A_t = C_t behind an orthonormal B, not behind a Gaussian B") {
+  check_example("03_trainability",
+                {"orthonormal B: max_t |A_t - C_t|", "orthonormal B: max_t |theta_t - theta'_t|",
+                 "orthonormal B: the loss fell to a tenth", "Gaussian B: |A_T - C_T|",
+                 "Gaussian B: the gap grows, |A_20 - C_20| / |A_1 - C_1|",
+                 "Gaussian B: each step is the B^T B-preconditioned step",
+                 "orthonormal B: the same identity with B^T B = I"});
+}
+
+TEST_CASE("example 04_custom_op: softplus written outside the library passes gradcheck") {
+  check_example("04_custom_op",
+                {"softplus = log(1 + e^x)", "softplus gradcheck max error",
+                 "softplus gradcheck max |grad|", "the network learned: final loss / first loss"});
+}
+
+TEST_CASE("example 05_reinforce: sweep trains REINFORCE to learn CartPole, report reads it") {
+  const std::string dir = tmpdir("reinforce_sweep"), exe = example("05_reinforce");
+  REQUIRE(run(exe, "sweep --preset cartpole-reinforce --k 2 --seeds 3 --steps " +
+                       std::to_string(kLearnSteps) + " --set num_evals=2 --jobs 2 --out " + dir)
+              .status == 0);
+  // The median final evaluation of three seeds, against a random policy's return of about 22.
+  std::vector<double> finals;
+  for (int seed = 0; seed < 3; ++seed) {
+    const std::string run_dir = dir + "/CartPole-v1/fixed-k2/seed" + std::to_string(seed);
+    const auto config = nlohmann::json::parse(orthorl::read_file(run_dir + "/config.json"));
+    CHECK(config.at("algorithm") == "reinforce");
+    const auto summary = nlohmann::json::parse(orthorl::read_file(run_dir + "/summary.json"));
+    finals.push_back(summary.at("final_eval_return").get<double>());
+  }
+  std::sort(finals.begin(), finals.end());
+  INFO("final eval returns " << finals[0] << ", " << finals[1] << ", " << finals[2]);
+  CHECK(finals[1] >= kLearnedReturn);
+  const Output report =
+      run(exe, "report " + dir + " --no-plots --resamples 100 --curve-resamples 10");
+  INFO(report.text);
+  CHECK(report.status == 0);
+  CHECK(report.text.find("CartPole-v1") != std::string::npos);
+}
+
+TEST_CASE("example 05_reinforce: a run killed with SIGKILL resumes bit-identically") {
+  // The agent's archive() must hold everything its future depends on.
+  const std::string full = tmpdir("reinforce_full"), cut = tmpdir("reinforce_cut");
+  const auto args = [](const std::string& out) {
+    return std::vector<std::string>{"train",
+                                    "--preset",
+                                    "cartpole-reinforce",
+                                    "--seed",
+                                    "1",
+                                    "--steps",
+                                    "40000",
+                                    "--set",
+                                    "num_evals=10",
+                                    "--set",
+                                    "test_envs=8",
+                                    "--set",
+                                    "checkpoint_every_evals=1",
+                                    "--out",
+                                    out};
+  };
+  const std::string exe = example("05_reinforce");
+  REQUIRE(testing::wait_exit(testing::start_process(exe, args(full), "/dev/null")) == 0);
+  const pid_t pid = testing::start_process(exe, args(cut), "/dev/null");
+  REQUIRE(testing::wait_for([&] { return fs::exists(cut + "/checkpoint/state.ckpt"); }, 120));
+  ::kill(pid, SIGKILL);
+  CHECK(testing::wait_exit(pid) == 128 + SIGKILL);
+  auto resume = args(cut);
+  resume.push_back("--resume");
+  REQUIRE(testing::wait_exit(testing::start_process(exe, resume, "/dev/null")) == 0);
+  CHECK(testing::metrics_without_wall(full) == testing::metrics_without_wall(cut));
+  CHECK(testing::state_without_wall(full) == testing::state_without_wall(cut));
+}
+
+TEST_CASE("docs/tutorial.md quotes what the examples print") {
+  const auto quotes = tutorial_quotes();
+  REQUIRE(quotes.size() >= 4);
+#ifdef NDEBUG
+  for (const auto& [name, text] : quotes) {
+    INFO(name << " no longer prints the quoted block:\n" << text);
+    CHECK(run(example(name)).text.find(text) != std::string::npos);
+  }
+#else
+  MESSAGE("quotes are compared in Release builds only: other builds round differently");
+#endif
+}
