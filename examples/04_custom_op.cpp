@@ -20,10 +20,12 @@ using autograd::Var;
 // Forward as max(x, 0) + log1p(e^-|x|), which cannot overflow for large |x|.
 template <typename T>
 Var softplus(Tape<T>& t, Var x) {
+  // Forward: a node with input x (it requires grad if x does), and its value.
   Node<T>& n = t.push("softplus", {x});
   const auto xs = t.value(x).array();
   n.value.resize(t.value(x).shape());
   n.value.array() = xs.max(T(0)) + (-xs.abs()).exp().log1p();
+  // Backward: n.grad is dL/dy; add dL/dx into the input's gradient.
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const auto xs = t.value({n.in[0]}).array();
     t.grad({n.in[0]}).array() += n.grad.array() / (T(1) + (-xs).exp());

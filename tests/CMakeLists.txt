@@ -36,6 +36,7 @@ orthorl_test_suite(examples orthorl::tensor nlohmann_json::nlohmann_json)
 if(TARGET test_examples)
   target_compile_definitions(test_examples PRIVATE
     ORTHORL_EXAMPLES_DIR="$<TARGET_FILE_DIR:01_tape>"
-    ORTHORL_TUTORIAL="${PROJECT_SOURCE_DIR}/docs/tutorial.md")
+    ORTHORL_TUTORIAL="${PROJECT_SOURCE_DIR}/docs/tutorial.md"
+    ORTHORL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_examples 01_tape 02_bottleneck 03_trainability 04_custom_op 05_reinforce)
 endif()

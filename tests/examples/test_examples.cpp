@@ -79,10 +79,11 @@ void check_example(const std::string& name, const std::vector<std::string>& clai
   CHECK(checked_claims(out.text) == claims);
 }
 
-// The blocks docs/tutorial.md quotes after "<!-- output of NAME -->", each a ```text fence.
-std::vector<std::pair<std::string, std::string>> tutorial_quotes() {
+// The blocks docs/tutorial.md quotes after "<!-- <kind> of NAME -->", each in a fenced block:
+// kind "output" (a program's output, ```text) or "source" (a file's text, ```cpp).
+std::vector<std::pair<std::string, std::string>> tutorial_quotes(const std::string& kind) {
   const std::string doc = orthorl::read_file(ORTHORL_TUTORIAL);
-  static const std::regex quote(R"(<!-- output of (\S+) -->\n```text\n([^`]*)```)");
+  const std::regex quote("<!-- " + kind + R"( of (\S+) -->\n```\w+\n([^`]*)```)");
   std::vector<std::pair<std::string, std::string>> out;
   for (std::sregex_iterator it(doc.begin(), doc.end(), quote), end; it != end; ++it)
     out.emplace_back((*it)[1], (*it)[2]);
@@ -188,7 +189,7 @@ TEST_CASE("example 05_reinforce: a run killed with SIGKILL resumes bit-identical
 }
 
 TEST_CASE("docs/tutorial.md quotes what the examples print") {
-  const auto quotes = tutorial_quotes();
+  const auto quotes = tutorial_quotes("output");
   REQUIRE(quotes.size() >= 4);
 #ifdef NDEBUG
   for (const auto& [name, text] : quotes) {
@@ -198,4 +199,14 @@ TEST_CASE("docs/tutorial.md quotes what the examples print") {
 #else
   MESSAGE("quotes are compared in Release builds only: other builds round differently");
 #endif
+}
+
+TEST_CASE("docs/tutorial.md quotes the examples' source as it is") {
+  const auto quotes = tutorial_quotes("source");
+  REQUIRE(!quotes.empty());
+  for (const auto& [path, text] : quotes) {
+    INFO(path << " no longer holds the quoted code:\n" << text);
+    CHECK(orthorl::read_file(std::string(ORTHORL_SOURCE_DIR) + "/" + path).find(text) !=
+          std::string::npos);
+  }
 }
