@@ -48,8 +48,8 @@ class Reinforce : public rl::Agent {
         init_rng_(seed, Rng::kStreamInit),
         projection_rng_(seed, Rng::kStreamProjection),
         rng_(seed, Rng::kStreamAgent),
-        net_(envs_.observation_space(), c.network,
-             {{"actor", envs_.action_space().n}, {"critic", 1}}, init_rng_, projection_rng_),
+        net_(envs_.observation_space(), c.network, {{"actor", discrete_actions()}, {"critic", 1}},
+             init_rng_, projection_rng_),
         adam_(nn::parameters<float>(net_), nn::AdamConfig{c.algo.lr}),
         episodes_(envs_.num_envs()) {}
 
@@ -114,6 +114,12 @@ class Reinforce : public rl::Agent {
   struct Forward {
     Var logits, value, z, h;
   };
+  int discrete_actions() const {
+    if (envs_.action_space().kind != envs::Space::Kind::kDiscrete)
+      throw InputError("reinforce: env " + c_.run.env + " has " + envs_.action_space().str() +
+                       " actions; accepted: an env with a discrete action space");
+    return envs_.action_space().n;
+  }
   Forward policy(const Tensor& obs) {
     const auto f = net_.features(tape_, tape_.leaf(obs));
     return {net_.head(tape_, 0, f.h), net_.head(tape_, 1, f.h), f.z, f.h};
@@ -186,11 +192,15 @@ Experiment parse(const nlohmann::json& flat) {
   rl::validate(c.run);
   rl::validate(c.network);
   const ReinforceConfig& a = c.algo;
-  if (!(a.gamma >= 0 && a.gamma <= 1 && a.lr > 0 && a.episodes_per_update >= 1 &&
-        a.value_coef >= 0))
-    throw InputError(
-        "config: accepted: gamma in [0, 1], lr > 0, episodes_per_update >= 1, "
-        "value_coef >= 0");
+  auto require = [](bool ok, const char* key, double v, const char* accepted) {
+    if (!ok)
+      throw InputError(std::string("config: ") + key + " is " + rl::format_number(v) +
+                       "; accepted: " + accepted);
+  };
+  require(a.gamma >= 0 && a.gamma <= 1, "gamma", a.gamma, "[0, 1]");
+  require(a.lr > 0, "lr", a.lr, "> 0");
+  require(a.episodes_per_update >= 1, "episodes_per_update", a.episodes_per_update, ">= 1");
+  require(a.value_coef >= 0, "value_coef", a.value_coef, ">= 0");
   return c;
 }
 
@@ -200,11 +210,12 @@ int main(int argc, char** argv) {
       {"reinforce", [](const nlohmann::json& flat) { return parse(flat).to_json(); },
        [](const nlohmann::json& flat, uint64_t seed, const rl::TrainOptions& options) {
          const Experiment c = parse(flat);
+         Reinforce agent(c, seed);  // first: an env it refuses leaves the run directory alone
          rl::Run run({"reinforce", c.to_json(), seed, c.run, c.network}, options);
-         Reinforce agent(c, seed);
          return run.train(agent);
        }},
-      {{"cartpole-reinforce", "reinforce", "examples/05_reinforce.cpp", [] {
+      {{"cartpole-reinforce", "reinforce",
+        "examples/05_reinforce.cpp (chosen there, not the paper's)", [] {
           Experiment c;
           c.run.total_timesteps = 500000, c.run.num_evals = 25;
           return c.to_json();

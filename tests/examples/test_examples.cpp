@@ -36,10 +36,12 @@ struct Output {
   int status = -1;   // exit status
 };
 
-// Runs `binary args` through the shell, stderr discarded, and returns its stdout and status.
-Output run(const std::string& binary, const std::string& args = "") {
+// Runs `binary args` through the shell and returns its stdout (and stderr, with stderr_too;
+// discarded otherwise) and its exit status.
+Output run(const std::string& binary, const std::string& args = "", bool stderr_too = false) {
   Output out;
-  FILE* p = ::popen((binary + " " + args + " 2>/dev/null").c_str(), "r");
+  const std::string redirect = stderr_too ? " 2>&1" : " 2>/dev/null";
+  FILE* p = ::popen((binary + " " + args + redirect).c_str(), "r");
   REQUIRE(p != nullptr);
   char buf[4096];
   for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.text.append(buf, n);
@@ -186,6 +188,16 @@ TEST_CASE("example 05_reinforce: a run killed with SIGKILL resumes bit-identical
   REQUIRE(testing::wait_exit(testing::start_process(exe, resume, "/dev/null")) == 0);
   CHECK(testing::metrics_without_wall(full) == testing::metrics_without_wall(cut));
   CHECK(testing::state_without_wall(full) == testing::state_without_wall(cut));
+}
+
+TEST_CASE("example 05_reinforce: an env without discrete actions is refused before any file") {
+  const std::string dir = tmpdir("reinforce_box");
+  const Output out =
+      run(example("05_reinforce"),
+          "train --preset cartpole-reinforce --set env=Pendulum-v1 --out " + dir, true);
+  CHECK(out.status == 2);
+  CHECK(out.text.find("Pendulum-v1 has Box(1,)") != std::string::npos);
+  CHECK(!fs::exists(dir));
 }
 
 TEST_CASE("docs/tutorial.md quotes what the examples print") {
