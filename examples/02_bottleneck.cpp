@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   std::printf("singular values of dW:");
   for (int i = 0; i < sv.size(); ++i) std::printf(" %.2e", sv[i]);
   std::printf("\n");
-  claims.at_most("dW has rank k: singular value k+1", sv[2], 1e-14);
+  claims.at_most("dW has rank k: singular value k+1", sv[net.projection.k], 1e-14);
   claims.at_most("B receives nothing in mode fixed: |dB|", max_abs(net.projection.basis.grad.mat()),
                  0);
 
