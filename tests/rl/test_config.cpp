@@ -174,3 +174,22 @@ TEST_CASE("resolving: a run's config.json reruns it, and a JSON object of overri
   CHECK_THROWS_WITH_AS(resolve_config({"", "/nonexistent/orthorl.json", {}}),
                        doctest::Contains("/nonexistent/orthorl.json"), InputError);
 }
+
+TEST_CASE("register_agent refuses a name already taken and a preset of another agent") {
+  const size_t n = presets().size();
+  const AgentEntry copy = find_agent("dqn");
+  CHECK_THROWS_WITH_AS(register_agent(copy, {}), "register_agent: agent 'dqn' exists",
+                       std::logic_error);
+  AgentEntry other = copy;
+  other.name = "other";
+  CHECK_THROWS_WITH_AS(register_agent(other, {find_preset("cartpole-dqn")}),
+                       "register_agent: preset 'cartpole-dqn' names agent 'dqn', not 'other'",
+                       std::logic_error);
+  Preset taken = find_preset("cartpole-dqn");
+  taken.agent = "other";
+  CHECK_THROWS_WITH_AS(register_agent(other, {taken}),
+                       "register_agent: preset 'cartpole-dqn' exists", std::logic_error);
+  // Nothing was added: "other" is still unknown, the presets are as they were.
+  CHECK_THROWS_AS(find_agent("other"), InputError);
+  CHECK(presets().size() == n);
+}
