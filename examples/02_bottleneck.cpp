@@ -51,8 +51,10 @@ int main(int argc, char** argv) {
           nn::LinearT<double>(2, 3, nn::Init::kLecunNormal, rng)};
   const Tensor64& b = net.projection.basis.value;  // B (D, k), B^T B = I
   // The names the tape prints for the parameters' leaves.
-  net.encoder.weight.name = "W", net.encoder.bias.name = "b";
-  net.head.weight.name = "head.W", net.head.bias.name = "head.b";
+  net.encoder.weight.name = "W";
+  net.encoder.bias.name = "b";
+  net.head.weight.name = "head.W";
+  net.head.bias.name = "head.b";
 
   // Mode fixed: B enters the tape as a leaf without a gradient ("grad no" below).
   autograd::Tape<double> tape;

@@ -99,7 +99,8 @@ class Reinforce : public rl::Agent {
     row.set("train_return_mean", returns_n_ ? returns_sum_ / double(returns_n_) : nan);
     row.set("train_episodes", double(returns_n_));
     row.set("loss", updates_ ? loss_sum_ / double(updates_) : nan);
-    returns_sum_ = loss_sum_ = 0, returns_n_ = updates_ = 0;
+    returns_sum_ = loss_sum_ = 0;
+    returns_n_ = updates_ = 0;
   }
 
   void archive(Archive& ar) override {
@@ -141,7 +142,9 @@ class Reinforce : public rl::Agent {
       batch_returns_[t0 + t] = float(g = e.rewards[t] + c_.algo.gamma * g);
     batch_.obs.insert(batch_.obs.end(), e.obs.begin(), e.obs.end());
     batch_.actions.insert(batch_.actions.end(), e.actions.begin(), e.actions.end());
-    returns_sum_ += envs_.episode_return()[i], ++returns_n_, ++batch_episodes_;
+    returns_sum_ += envs_.episode_return()[i];
+    ++returns_n_;
+    ++batch_episodes_;
     e = Episode{};
   }
 
@@ -165,8 +168,11 @@ class Reinforce : public rl::Agent {
     nn::zero_grad(adam_.params);
     tape_.backward(loss);
     adam_.step();
-    loss_sum_ += tape_.value(loss)[0], ++updates_;
-    batch_ = Episode{}, batch_returns_.clear(), batch_episodes_ = 0;
+    loss_sum_ += tape_.value(loss)[0];
+    ++updates_;
+    batch_ = Episode{};
+    batch_returns_.clear();
+    batch_episodes_ = 0;
   }
 
   const Experiment c_;
@@ -217,7 +223,8 @@ int main(int argc, char** argv) {
       {{"cartpole-reinforce", "reinforce",
         "examples/05_reinforce.cpp (chosen there, not the paper's)", [] {
           Experiment c;
-          c.run.total_timesteps = 500000, c.run.num_evals = 25;
+          c.run.total_timesteps = 500000;
+          c.run.num_evals = 25;
           return c.to_json();
         }()}});
   return cli::run(argc, argv);
