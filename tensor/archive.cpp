@@ -129,7 +129,8 @@ void Archive::check_writing(std::string_view name) const {
 
 void Archive::take(void* p, size_t n, std::string_view name) {
   if (payload_.size() - pos_ < n) fail(name, "the payload ends inside this field");
-  std::memcpy(p, payload_.data() + pos_, n);
+  // An empty vector's data() may be null, which memcpy must not be given even for 0 bytes.
+  if (n > 0) std::memcpy(p, payload_.data() + pos_, n);
   pos_ += n;
 }
 

@@ -62,6 +62,21 @@ TEST_CASE("an object written and read by one visitor round-trips bit for bit") {
   CHECK(entries.back().first == "sample/rng/has_spare");
 }
 
+TEST_CASE("empty vectors and strings round-trip") {
+  // Reading an empty vector copies 0 bytes into its data(), which may be null (UBSan checks it).
+  Sample a;
+  a.values.clear();
+  a.name.clear();
+  Sample b;
+  std::vector<float>().swap(b.values);  // no storage at all: data() is null
+  Archive in = Archive::reader(bytes_of(a), "test");
+  in("sample", b);
+  in.expect_end();
+  CHECK(b.values.empty());
+  CHECK(b.name.empty());
+  CHECK(bytes_of(b) == bytes_of(a));
+}
+
 TEST_CASE("a truncated archive, a flipped byte and another version are refused by name") {
   Sample a;
   const std::string bytes = bytes_of(a);
