@@ -1,6 +1,7 @@
 #include "rl/experiments/presets.hpp"
 
 #include <filesystem>
+#include <stdexcept>
 
 #include "rl/agents/dqn.hpp"
 #include "rl/agents/ppo.hpp"
@@ -24,42 +25,16 @@ Preset ppo_preset(const char* name, const std::string& env) {
           ppo_defaults(env).to_json()};
 }
 
-// One agent's table entry: its typed config parsed from the flat one, validated, trained; its
-// keys' docs, its can-never-learn warnings, and the agent read back from a run directory.
-template <typename Experiment,
-          TrainResult (*Train)(const Experiment&, uint64_t, const TrainOptions&),
-          SavedAgent (*Restore)(const Experiment&, uint64_t, const std::string&)>
-AgentEntry agent_entry(const char* name) {
-  return {name,
-          [](const nlohmann::json& flat) {
-            const Experiment c = Experiment::from_json(flat);
-            validate(c);
-            return c.to_json();
-          },
-          [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
-            return Train(Experiment::from_json(flat), seed, options);
-          },
-          Experiment::key_docs,
-          [](const nlohmann::json& flat) {
-            return learning_warnings(Experiment::from_json(flat));
-          },
-          [](const nlohmann::json& flat, uint64_t seed, const std::string& run_dir) {
-            return Restore(Experiment::from_json(flat), seed, run_dir);
-          }};
-}
-
-const std::vector<AgentEntry>& agents() {
-  static const std::vector<AgentEntry> table = {
+std::vector<AgentEntry>& agents() {
+  static std::vector<AgentEntry> table = {
       agent_entry<DqnExperiment, train_dqn, restore_dqn>("dqn"),
       agent_entry<PpoExperiment, train_ppo, restore_ppo>("ppo"),
   };
   return table;
 }
 
-}  // namespace
-
-const std::vector<Preset>& presets() {
-  static const std::vector<Preset> table = {
+std::vector<Preset>& preset_table() {
+  static std::vector<Preset> table = {
       {"cartpole-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
        dqn_preset("CartPole-v1")},
       {"acrobot-dqn", "dqn", "the paper's Appendix A, Table \"Classic Control DQN hyperparameters\"",
@@ -76,6 +51,26 @@ const std::vector<Preset>& presets() {
       ppo_preset("seaquest-ppo", "Seaquest-MinAtar"),
   };
   return table;
+}
+
+}  // namespace
+
+const std::vector<Preset>& presets() { return preset_table(); }
+
+void register_agent(AgentEntry agent, const std::vector<Preset>& agent_presets) {
+  for (const AgentEntry& a : agents())
+    if (a.name == agent.name)
+      throw std::logic_error("register_agent: agent '" + a.name + "' exists");
+  for (const Preset& p : agent_presets) {
+    if (p.agent != agent.name)
+      throw std::logic_error("register_agent: preset '" + p.name + "' names agent '" + p.agent +
+                             "', not '" + agent.name + "'");
+    for (const Preset& q : presets())
+      if (q.name == p.name)
+        throw std::logic_error("register_agent: preset '" + p.name + "' exists");
+  }
+  agents().push_back(std::move(agent));
+  preset_table().insert(preset_table().end(), agent_presets.begin(), agent_presets.end());
 }
 
 std::string preset_names() {

@@ -50,6 +50,35 @@ struct AgentEntry {
 };
 const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
 
+// An agent's table entry from its typed experiment config E (ExperimentConfig<Algo>, whose Algo
+// lists its keys in for_each_key) and three functions: train(E, seed, options) and
+// restore(E, seed, run_dir) as Run and restore_agent serve them (rl/core/run.hpp), beside
+// validate(E) and learning_warnings(E), found by argument-dependent lookup.
+template <typename E, TrainResult (*Train)(const E&, uint64_t, const TrainOptions&),
+          SavedAgent (*Restore)(const E&, uint64_t, const std::string&)>
+AgentEntry agent_entry(const char* name) {
+  return {name,
+          [](const nlohmann::json& flat) {
+            const E c = E::from_json(flat);
+            validate(c);
+            return c.to_json();
+          },
+          [](const nlohmann::json& flat, uint64_t seed, const TrainOptions& options) {
+            return Train(E::from_json(flat), seed, options);
+          },
+          E::key_docs,
+          [](const nlohmann::json& flat) { return learning_warnings(E::from_json(flat)); },
+          [](const nlohmann::json& flat, uint64_t seed, const std::string& run_dir) {
+            return Restore(E::from_json(flat), seed, run_dir);
+          }};
+}
+
+// Adds an agent defined outside this library, with its presets, to the two tables, so that
+// train, sweep and report (and a program's own copy of the command, cli/app.hpp) run it as
+// they run DQN (examples/05_reinforce.cpp). Call it before anything reads the tables; a name
+// that is already taken, or a preset naming another agent, is refused.
+void register_agent(AgentEntry agent, const std::vector<Preset>& agent_presets);
+
 struct ConfigRequest {
   std::string preset;                  // a preset name; may be empty with a run's config.json
   std::string config_file;             // --config FILE, or empty
