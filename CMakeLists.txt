@@ -20,6 +20,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Debian's libmujoco-dev 2.2.2 (its target needs libqhull-dev's include folder).
+find_package(mujoco 2.2 REQUIRED)
 
 # One INTERFACE target carries warnings and the code-generation flags for every module.
 add_library(orthorl_options INTERFACE)

@@ -16,9 +16,18 @@ add_library(orthorl_envs
   minatar/freeway.cpp
   minatar/asterix.cpp
   minatar/space_invaders.cpp
-  minatar/seaquest.cpp)
+  minatar/seaquest.cpp
+  mujoco/mujoco_model.cpp
+  mujoco/mujoco_env.cpp
+  mujoco/half_cheetah.cpp
+  mujoco/planar_walker.cpp
+  mujoco/hopper.cpp
+  mujoco/walker2d.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
-target_link_libraries(orthorl_envs PUBLIC orthorl::tensor)
+target_link_libraries(orthorl_envs PUBLIC orthorl::tensor mujoco::mujoco)
+# MuJoCo's model files are read from the source tree, from any working directory.
+set_source_files_properties(mujoco/mujoco_model.cpp PROPERTIES
+  COMPILE_DEFINITIONS ORTHORL_MUJOCO_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/mujoco/assets")
 # Classic control must match Gymnasium bit for bit: no FMA contraction.
 set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)

@@ -86,6 +86,9 @@ struct StepResult {
   double reward = 0;
   bool terminated = false;
   bool truncated = false;
+  // The simulation failed and reset itself (MuJoCo's instability): truncated too, and the
+  // observation is the last one of the episode, not a successor; drop the transition.
+  bool unstable = false;
   bool done() const { return terminated || truncated; }
 };
 

@@ -5,6 +5,9 @@
 #include "envs/classic/pendulum.hpp"
 #include "envs/minatar/games.hpp"
 #include "envs/minatar/minatar_options.hpp"
+#include "envs/mujoco/half_cheetah.hpp"
+#include "envs/mujoco/hopper.hpp"
+#include "envs/mujoco/walker2d.hpp"
 #include "tensor/error.hpp"
 
 namespace orthorl::envs {
@@ -16,9 +19,9 @@ struct Registration {
   EnvPtr (*make)(const std::string& id, const EnvOptions& options);  // the family's checks
 };
 
-// Classic control takes no options.
+// Classic control and MuJoCo take no options.
 template <class E>
-EnvPtr classic(const std::string& id, const EnvOptions& options) {
+EnvPtr without_options(const std::string& id, const EnvOptions& options) {
   options.check_keys(id, {});
   return std::make_unique<E>();
 }
@@ -31,14 +34,17 @@ EnvPtr minatar(const std::string& id, const EnvOptions& options) {
 
 // The registered environments, one line each.
 constexpr Registration kRegistry[] = {
-    {"CartPole-v1", classic<CartPole>},
-    {"Acrobot-v1", classic<Acrobot>},
-    {"Pendulum-v1", classic<Pendulum>},
+    {"CartPole-v1", without_options<CartPole>},
+    {"Acrobot-v1", without_options<Acrobot>},
+    {"Pendulum-v1", without_options<Pendulum>},
     {"Breakout-MinAtar", minatar<make_breakout>},
     {"SpaceInvaders-MinAtar", minatar<make_space_invaders>},
     {"Freeway-MinAtar", minatar<make_freeway>},
     {"Asterix-MinAtar", minatar<make_asterix>},
     {"Seaquest-MinAtar", minatar<make_seaquest>},
+    {"HalfCheetah-v4", without_options<HalfCheetah>},
+    {"Hopper-v4", without_options<Hopper>},
+    {"Walker2d-v4", without_options<Walker2d>},
 };
 
 std::string known_ids() {

@@ -1,0 +1,229 @@
+#include "envs/mujoco/mujoco_env.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "tensor/archive.hpp"
+
+namespace orthorl::envs {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The warning counters a step compares: all but the visual one.
+bool is_physics_warning(int w) { return w != mjWARN_VGEOMFULL; }
+
+std::array<int, mjNWARNING> warning_counts(const mjData& d) {
+  std::array<int, mjNWARNING> n{};
+  for (int w = 0; w < mjNWARNING; ++w) n[w] = d.warning[w].number;
+  return n;
+}
+
+// A model file of ours by name, or a path as given.
+std::string resolve(const std::string& file) {
+  return file.find('/') == std::string::npos ? asset_path(file) : file;
+}
+
+// The first element of xs that is not finite, or -1.
+int first_not_finite(std::span<const double> xs) {
+  for (size_t i = 0; i < xs.size(); ++i)
+    if (!std::isfinite(xs[i])) return int(i);
+  return -1;
+}
+
+}  // namespace
+
+double sum_of_squares(std::span<const float> a) {
+  double s = 0;
+  for (const float x : a) s += double(x) * double(x);
+  return s;
+}
+
+MujocoEnv::MujocoEnv(MujocoTask task)
+    : task_(std::move(task)), model_(shared_model(resolve(task_.model_file))),
+      data_(make_data(*model_)) {
+  const mjModel& m = *model_;
+  // Actions: the actuators' ctrlrange, float32 as Gymnasium's Box stores it.
+  std::vector<double> low(m.nu), high(m.nu);
+  for (int i = 0; i < m.nu; ++i) {
+    low[i] = double(float(m.actuator_ctrlrange[2 * i]));
+    high[i] = double(float(m.actuator_ctrlrange[2 * i + 1]));
+  }
+  action_space_ = Space::box({m.nu}, std::move(low), std::move(high), "float32");
+  obs_space_ = Space::box({task_.obs_size}, std::vector<double>(task_.obs_size, -kInf),
+                          std::vector<double>(task_.obs_size, kInf), "float32");
+  qpos_before_.resize(m.nq);
+  last_obs_.resize(task_.obs_size);
+}
+
+void MujocoEnv::check_obs_size(std::span<float> obs) const {
+  if (int(obs.size()) != task_.obs_size)
+    throw std::invalid_argument(task_.id + ": observation buffer has " +
+                                std::to_string(obs.size()) + " elements, expected " +
+                                std::to_string(task_.obs_size));
+}
+
+void MujocoEnv::write_obs(std::span<float> obs) {
+  observe(last_obs_);
+  std::copy(last_obs_.begin(), last_obs_.end(), obs.begin());
+}
+
+void MujocoEnv::add_info(const char* name, double value) { info_.at(n_info_++) = {name, value}; }
+
+void MujocoEnv::reset(std::optional<uint64_t> seed, std::span<float> obs) {
+  check_obs_size(obs);
+  if (seed) rng_ = Rng(*seed);
+  // qpos0 and zero velocity, the task's noise, then the derived quantities.
+  mj_resetData(model_.get(), data_.get());
+  reset_model(rng_);
+  mj_forward(model_.get(), data_.get());
+  t_ = 0;
+  n_info_ = 0;
+  started_ = true;
+  ended_ = false;
+  write_obs(obs);
+}
+
+StepResult MujocoEnv::step(ActionView action, std::span<float> obs) {
+  if (!started_) throw std::logic_error(task_.id + ": step() before reset()");
+  if (ended_) throw std::logic_error(task_.id + ": step() after the episode ended; call reset()");
+  check_obs_size(obs);
+  if (const std::string why = action_space_.refusal(action, /*check_bounds=*/false); !why.empty())
+    throw std::invalid_argument(task_.id + ": action " + action.str() + " refused: " + why);
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  const std::span<const float> a = action.values();
+
+  // ctrl = the raw action; frame_skip substeps, then the constraint forces once.
+  std::copy(d->qpos, d->qpos + m->nq, qpos_before_.begin());
+  for (int i = 0; i < m->nu; ++i) d->ctrl[i] = a[i];
+  const std::array<int, mjNWARNING> before = warning_counts(*d);
+  for (int i = 0; i < task_.frame_skip; ++i) mj_step(m, d);
+  mj_rnePostConstraint(m, d);
+  ++t_;
+  n_info_ = 0;
+
+  // A warning counter that moved: MuJoCo reset the state; the episode ends here.
+  const std::array<int, mjNWARNING> after = warning_counts(*d);
+  for (int w = 0; w < mjNWARNING; ++w)
+    if (is_physics_warning(w) && after[w] != before[w]) {
+      StepResult r;
+      r.truncated = true;
+      r.unstable = true;
+      ended_ = true;
+      std::copy(last_obs_.begin(), last_obs_.end(), obs.begin());
+      return r;
+    }
+
+  // The task's reward and termination, then the time limit.
+  StepResult r = evaluate(qpos_before_, a);
+  r.truncated = t_ >= task_.max_steps;
+  ended_ = r.done();
+  write_obs(obs);
+  return r;
+}
+
+std::vector<double> MujocoEnv::state() const {
+  const mjModel& m = *model_;
+  const mjData& d = *data_;
+  std::vector<double> s(d.qpos, d.qpos + m.nq);
+  s.insert(s.end(), d.qvel, d.qvel + m.nv);
+  s.insert(s.end(), d.qacc_warmstart, d.qacc_warmstart + m.nv);
+  return s;
+}
+
+void MujocoEnv::set_state(std::span<const double> s) {
+  const mjModel& m = *model_;
+  mjData& d = *data_;
+  // Every value checked before anything changes.
+  if (!started_) throw std::logic_error(task_.id + ": set_state() before reset()");
+  const size_t short_size = size_t(m.nq + m.nv), full_size = size_t(m.nq + 2 * m.nv);
+  if (s.size() != short_size && s.size() != full_size)
+    throw std::invalid_argument(task_.id + ": state has " + std::to_string(s.size()) +
+                                " values, expected " + std::to_string(short_size) +
+                                " (qpos, qvel) or " + std::to_string(full_size) +
+                                " (qpos, qvel, qacc_warmstart)");
+  if (const int i = first_not_finite(s); i >= 0)
+    throw std::invalid_argument(task_.id + ": state value " + std::to_string(i) + " is " +
+                                std::to_string(s[i]) + "; a state must be finite");
+  std::copy(s.begin(), s.begin() + m.nq, d.qpos);
+  std::copy(s.begin() + m.nq, s.begin() + m.nq + m.nv, d.qvel);
+  if (s.size() == full_size)
+    std::copy(s.begin() + m.nq + m.nv, s.end(), d.qacc_warmstart);
+  else
+    std::fill(d.qacc_warmstart, d.qacc_warmstart + m.nv, 0.0);
+  mj_forward(&m, &d);
+}
+
+std::string MujocoEnv::render() const {
+  // One line: the step count, the root's position and speed, the time.
+  const mjData& d = *data_;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s t=%d time=%.3f qpos[0]=%+.4f qpos[1]=%+.4f qvel[0]=%+.4f%s",
+                task_.id.c_str(), t_, d.time, d.qpos[0], model_->nq > 1 ? d.qpos[1] : 0.0,
+                d.qvel[0], ended_ ? " (ended)" : "");
+  return buf;
+}
+
+void MujocoEnv::archive(Archive& ar) {
+  const mjModel& m = *model_;
+  mjData& d = *data_;
+  // Copies of the fields: reading assigns them only after every check.
+  archive_constant(ar, "id", task_.id);
+  std::vector<double> qpos(d.qpos, d.qpos + m.nq), qvel(d.qvel, d.qvel + m.nv);
+  std::vector<double> act(d.act, d.act + m.na);
+  std::vector<double> warmstart(d.qacc_warmstart, d.qacc_warmstart + m.nv);
+  double time = d.time;
+  Rng rng = rng_;
+  int t = t_;
+  bool started = started_, ended = ended_;
+  ar("qpos", qpos)("qvel", qvel)("act", act)("qacc_warmstart", warmstart)("time", time);
+  ar("rng", rng)("t", t)("started", started)("ended", ended);
+  if (!ar.reading()) return;
+
+  // Sizes and finiteness, the stream, then the step count and flags.
+  const std::pair<const char*, const std::vector<double>*> fields[] = {
+      {"qpos", &qpos}, {"qvel", &qvel}, {"act", &act}, {"qacc_warmstart", &warmstart}};
+  const size_t sizes[] = {size_t(m.nq), size_t(m.nv), size_t(m.na), size_t(m.nv)};
+  for (int f = 0; f < 4; ++f) {
+    const auto& [name, values] = fields[f];
+    if (values->size() != sizes[f])
+      ar.fail(name, std::to_string(values->size()) + " values stored; " + task_.id + " has " +
+                        std::to_string(sizes[f]));
+    if (const int i = first_not_finite(*values); i >= 0)
+      ar.fail(name, "value " + std::to_string(i) + " is " + std::to_string((*values)[i]) +
+                        "; a state is finite");
+  }
+  if (!std::isfinite(time) || time < 0) ar.fail("time", std::to_string(time) + " is not a time");
+  const Rng::State r = rng.state();
+  if (std::all_of(std::begin(r.s), std::end(r.s), [](uint64_t v) { return v == 0; }))
+    ar.fail("rng", "the stream state is all zero");
+  if (t < 0 || t > task_.max_steps)
+    ar.fail("t", "step " + std::to_string(t) + " is outside [0, " +
+                     std::to_string(task_.max_steps) + "]");
+  if (!started && (t != 0 || ended))
+    ar.fail("started", "an env never reset has taken no step and has not ended");
+  if (t == task_.max_steps && !ended)
+    ar.fail("ended", "step " + std::to_string(t) + " is the time limit: the episode has ended");
+
+  // The state, then the derived quantities (the warning counters start again from 0).
+  mj_resetData(&m, &d);
+  std::copy(qpos.begin(), qpos.end(), d.qpos);
+  std::copy(qvel.begin(), qvel.end(), d.qvel);
+  std::copy(act.begin(), act.end(), d.act);
+  std::copy(warmstart.begin(), warmstart.end(), d.qacc_warmstart);
+  d.time = time;
+  mj_forward(&m, &d);
+  rng_ = rng;
+  t_ = t;
+  started_ = started;
+  ended_ = ended;
+  n_info_ = 0;
+  observe(last_obs_);
+}
+
+}  // namespace orthorl::envs

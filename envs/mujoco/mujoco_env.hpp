@@ -1,0 +1,114 @@
+// MujocoEnv: the base of Gymnasium-v4-style MuJoCo tasks (gymnasium/envs/mujoco/mujoco_env.py
+// and the *_v4.py tasks, as REFERENCES.md section 5 describes them; MuJoCo 2.2.2).
+//
+// nq, nv, nu = the model's position, velocity and actuator counts.
+//
+// - Model and data: one immutable model shared by every copy (shared_model), one mjData each.
+// - Actions: Box(nu,) float32 with the model's ctrlrange as bounds. An action of another size or
+//   kind, or with an element that is not finite, throws invalid_argument naming the env and the
+//   action before anything changes. An action outside the bounds is not refused: ctrl = action
+//   as given (MuJoCo clamps a limited actuator's force inside the step and leaves ctrl alone),
+//   and the ctrl cost charges the raw action, as Gymnasium v4 does.
+// - reset(seed): mj_resetData, then the task's qpos and qvel noise from the env's own Rng (a
+//   seed re-seeds it, no seed continues it, an env never seeded starts from Rng(0)), then
+//   mj_forward; the first observation comes from that state.
+// - step: ctrl = action, mj_step frame_skip times, mj_rnePostConstraint once, no mj_forward
+//   after (so the derived quantities xpos, cvel, ... lag the integrated qpos and qvel by one
+//   substep, as in Gymnasium). dt = timestep x frame_skip. Truncated on step max_steps.
+// - Instability: MuJoCo 2.2.2 resets the simulation itself on a NaN, an Inf or a value above
+//   1e10 in qpos, qvel or qacc, and only counts it in mjData.warning. The counters are compared
+//   before and after every step; when one moved (any warning but the visual VGEOMFULL) the step
+//   is truncated with `unstable` set, its reward and info are 0 and its observation is the one
+//   before the step (the last state that is one of the episode's): the post-reset state is never
+//   reported as a successor. A caller drops such a transition and counts it.
+// - state() / set_state(): qpos, qvel and qacc_warmstart (nq + 2 nv values; the constraint
+//   solver's warm start, without which replaying a stored state differs in the last digits).
+//   set_state also takes qpos and qvel alone (nq + nv values: the warm start zeroed, as after a
+//   reset), refuses any other length and any value that is not finite, and calls mj_forward.
+// - archive: id, qpos, qvel, act, qacc_warmstart, time, the Rng, the step count and flags.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "envs/env.hpp"
+#include "envs/mujoco/mujoco_model.hpp"
+#include "tensor/rng.hpp"
+
+namespace orthorl::envs {
+
+// What a task is made of besides its dynamics.
+struct MujocoTask {
+  std::string id;          // "HalfCheetah-v4"
+  std::string model_file;  // a file in envs/mujoco/assets/, or a path
+  int frame_skip = 1;      // mj_step calls per env step
+  int max_steps = 1000;    // the time limit (Gymnasium's TimeLimit)
+  int obs_size = 0;        // observation elements
+};
+
+// One entry of a step's info, by Gymnasium's name ("reward_run", "x_velocity", ...).
+struct InfoItem {
+  const char* name = "";
+  double value = 0;
+};
+
+class MujocoEnv : public Env {
+ public:
+  static constexpr int kMaxInfo = 8;
+
+  std::string id() const override { return task_.id; }
+  const Space& observation_space() const override { return obs_space_; }
+  const Space& action_space() const override { return action_space_; }
+  void reset(std::optional<uint64_t> seed, std::span<float> obs) override;
+  StepResult step(ActionView action, std::span<float> obs) override;
+  std::string render() const override;
+  std::vector<double> state() const override;
+  void set_state(std::span<const double> s) override;
+  void archive(Archive& ar) override;
+
+  // The last step's info: each reward term and the task's extras (all 0 after an unstable step).
+  std::span<const InfoItem> info() const { return {info_.data(), size_t(n_info_)}; }
+  double dt() const { return model_->opt.timestep * task_.frame_skip; }  // seconds per step
+  int steps() const { return t_; }                                     // in this episode
+  const mjModel& model() const { return *model_; }
+  // The simulation, for tests and tools; writing into it bypasses every check of this class.
+  mjData& data() { return *data_; }
+  const mjData& data() const { return *data_; }
+
+ protected:
+  explicit MujocoEnv(MujocoTask task);
+
+  // The task's reset noise: write data().qpos and data().qvel (they hold qpos0 and 0) from rng.
+  virtual void reset_model(Rng& rng) = 0;
+  // The observation of the current state (obs_size floats).
+  virtual void observe(std::span<float> obs) const = 0;
+  // After a stable step: the reward, whether the state is terminal, and the info (add()).
+  // qpos_before is qpos before the step, action the raw action.
+  virtual StepResult evaluate(std::span<const double> qpos_before,
+                              std::span<const float> action) = 0;
+  // Appends one info entry of this step.
+  void add_info(const char* name, double value);
+
+ private:
+  void check_obs_size(std::span<float> obs) const;
+  void write_obs(std::span<float> obs);
+
+  MujocoTask task_;
+  ModelPtr model_;
+  DataPtr data_;
+  Space obs_space_, action_space_;
+  Rng rng_;
+  std::vector<double> qpos_before_;  // (nq) the step's starting qpos
+  std::vector<float> last_obs_;      // (obs_size) the observation last written
+  std::array<InfoItem, kMaxInfo> info_{};
+  int n_info_ = 0;
+  int t_ = 0;
+  bool started_ = false, ended_ = false;
+};
+
+// a^T a in float64, left to right (NumPy's sum of squares below 8 elements).
+double sum_of_squares(std::span<const float> a);
+
+}  // namespace orthorl::envs
