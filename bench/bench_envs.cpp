@@ -4,11 +4,15 @@
 // BM_VectorEnv_step/<id>/threads:T: env steps per second of a VectorEnv of 64 copies on T threads
 // (wall-clock time) at the default threshold, and .../threads:2/parallel with every step in
 // parallel (VectorEnv's parallel_above = 0): what the threshold saves or would give up.
+// BM_MjStep_raw/<id>: for each MuJoCo task, the physics alone on the same model: ctrl from the
+// same random actions, mj_step frame_skip times and mj_rnePostConstraint once, with no reset
+// (BM_Env_step/<id> over it is the wrapper's cost, resets included).
 // BM_ForkJoin_openmp: one two-thread `omp parallel for` over 64 items that each store one int,
 // the fixed cost of a parallel vector step. BM_RoundTrip: one cache-line round trip between two
 // threads, the floor under any fork and join.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <span>
@@ -17,6 +21,7 @@
 #include <tuple>
 #include <vector>
 
+#include "envs/mujoco/mujoco_env.hpp"
 #include "envs/registry.hpp"
 #include "envs/vector_env.hpp"
 #include "tensor/rng.hpp"
@@ -75,6 +80,31 @@ void BM_Env_step(benchmark::State& state, const std::string& id) {
       return std::span<const float>(actions).subspan(r * a, a);
     });
   }
+}
+
+void BM_MjStep_raw(benchmark::State& state, const std::string& id) {
+  // Set up: the task's model, data of its own from the task's reset state, the actions.
+  const envs::EnvPtr made = envs::make(id);
+  auto& env = dynamic_cast<envs::MujocoEnv&>(*made);
+  std::vector<float> obs(env.observation_space().numel());
+  env.reset(0, obs);
+  const mjModel* m = &env.model();
+  const envs::DataPtr d = envs::make_data(*m);
+  std::copy(env.data().qpos, env.data().qpos + m->nq, d->qpos);
+  std::copy(env.data().qvel, env.data().qvel + m->nv, d->qvel);
+  mj_forward(m, d.get());
+  const std::vector<float> actions = draw_floats(env.action_space(), kActionRows);
+  const int nu = m->nu, frame_skip = env.frame_skip();
+  size_t i = 0;
+  for (auto _ : state) {
+    const float* a = actions.data() + (i++ & (kActionRows - 1)) * size_t(nu);
+    for (int j = 0; j < nu; ++j) d->ctrl[j] = a[j];
+    for (int k = 0; k < frame_skip; ++k) mj_step(m, d.get());
+    mj_rnePostConstraint(m, d.get());
+    benchmark::DoNotOptimize(d->qpos);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
 }
 
 // Timed: one vector step (64 env steps with autoreset) per iteration with row r of actions.
@@ -146,9 +176,12 @@ BENCHMARK(BM_RoundTrip)->UseRealTime();
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  // One benchmark per registered env, then the vector env at 1 and 2 threads.
+  // One benchmark per registered env, raw MuJoCo physics per MuJoCo task, then the vector env at 1 and 2 threads.
   for (const std::string& id : envs::registered_ids())
     benchmark::RegisterBenchmark(("BM_Env_step/" + id).c_str(), BM_Env_step, id);
+  for (const std::string& id : envs::registered_ids())
+    if (dynamic_cast<envs::MujocoEnv*>(envs::make(id).get()))
+      benchmark::RegisterBenchmark(("BM_MjStep_raw/" + id).c_str(), BM_MjStep_raw, id);
   for (const std::string& id : envs::registered_ids())
     for (const auto& [name, threads, above] :
          {std::tuple{"threads:1", 1, envs::VectorEnv::kParallelAbove},

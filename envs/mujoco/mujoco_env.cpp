@@ -152,11 +152,11 @@ void MujocoEnv::set_state(std::span<const double> s) {
                                 std::to_string(s[i]) + "; a state must be finite");
   std::copy(s.begin(), s.begin() + m.nq, d.qpos);
   std::copy(s.begin() + m.nq, s.begin() + m.nq + m.nv, d.qvel);
-  if (s.size() == full_size)
-    std::copy(s.begin() + m.nq + m.nv, s.end(), d.qacc_warmstart);
-  else
-    std::fill(d.qacc_warmstart, d.qacc_warmstart + m.nv, 0.0);
+  // mj_forward overwrites the warm start with its own solution: a full state's is put back after
+  // it, so that the next step starts the solver where the stored trajectory did.
+  std::fill(d.qacc_warmstart, d.qacc_warmstart + m.nv, 0.0);
   mj_forward(&m, &d);
+  if (s.size() == full_size) std::copy(s.begin() + m.nq + m.nv, s.end(), d.qacc_warmstart);
 }
 
 std::string MujocoEnv::render() const {
@@ -215,9 +215,9 @@ void MujocoEnv::archive(Archive& ar) {
   std::copy(qpos.begin(), qpos.end(), d.qpos);
   std::copy(qvel.begin(), qvel.end(), d.qvel);
   std::copy(act.begin(), act.end(), d.act);
-  std::copy(warmstart.begin(), warmstart.end(), d.qacc_warmstart);
   d.time = time;
   mj_forward(&m, &d);
+  std::copy(warmstart.begin(), warmstart.end(), d.qacc_warmstart);  // after mj_forward's own
   rng_ = rng;
   t_ = t;
   started_ = started;

@@ -23,8 +23,10 @@
 //   reported as a successor. A caller drops such a transition and counts it.
 // - state() / set_state(): qpos, qvel and qacc_warmstart (nq + 2 nv values; the constraint
 //   solver's warm start, without which replaying a stored state differs in the last digits).
-//   set_state also takes qpos and qvel alone (nq + nv values: the warm start zeroed, as after a
-//   reset), refuses any other length and any value that is not finite, and calls mj_forward.
+//   set_state refuses any other length and any value that is not finite, and calls mj_forward
+//   (which writes its own warm start) before it puts the given warm start back. qpos and qvel
+//   alone (nq + nv values) are also taken, as Gymnasium's set_state does after a reset: the warm
+//   start zeroed, then mj_forward's.
 // - archive: id, qpos, qvel, act, qacc_warmstart, time, the Rng, the step count and flags.
 #pragma once
 
@@ -71,6 +73,7 @@ class MujocoEnv : public Env {
   // The last step's info: each reward term and the task's extras (all 0 after an unstable step).
   std::span<const InfoItem> info() const { return {info_.data(), size_t(n_info_)}; }
   double dt() const { return model_->opt.timestep * task_.frame_skip; }  // seconds per step
+  int frame_skip() const { return task_.frame_skip; }                  // mj_step calls per step
   int steps() const { return t_; }                                     // in this episode
   const mjModel& model() const { return *model_; }
   // The simulation, for tests and tools; writing into it bypasses every check of this class.
