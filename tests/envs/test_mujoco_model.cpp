@@ -80,3 +80,15 @@ TEST_CASE("every copy a factory makes steps one shared model and owns its data")
   CHECK(&a.model() == &b.model());
   CHECK(&a.data() != &b.data());
 }
+
+TEST_CASE("a MuJoCo error inside the physics throws RunError with MuJoCo's text, not exit") {
+  // HalfCheetah's model with a stack too small for one forward pass: MuJoCo's mju_error, which
+  // by default prints and exits the process.
+  const envs::ModelPtr m = envs::load_model(envs::asset_path("half_cheetah.xml"));
+  const envs::ModelPtr small(mj_copyModel(nullptr, m.get()),
+                             [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+  const_cast<mjModel*>(small.get())->nstack = 50;
+  const envs::DataPtr d = envs::make_data(*small);
+  CHECK_THROWS_WITH_AS(mj_forward(small.get(), d.get()), doctest::Contains("MuJoCo: "),
+                       orthorl::RunError);
+}
