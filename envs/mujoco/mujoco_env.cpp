@@ -98,7 +98,9 @@ StepResult MujocoEnv::step(ActionView action, std::span<float> obs) {
   mjData* d = data_.get();
   const std::span<const float> a = action.values();
 
-  // ctrl = the raw action; frame_skip substeps, then the constraint forces once.
+  // ctrl = the raw action; frame_skip substeps, then the constraint forces once. A MuJoCo error
+  // (RunError) leaves the simulation mid-step: the episode counts as ended until a reset.
+  ended_ = true;
   std::copy(d->qpos, d->qpos + m->nq, qpos_before_.begin());
   for (int i = 0; i < m->nu; ++i) d->ctrl[i] = a[i];
   const std::array<int, mjNWARNING> before = warning_counts(*d);
@@ -114,7 +116,6 @@ StepResult MujocoEnv::step(ActionView action, std::span<float> obs) {
       StepResult r;
       r.truncated = true;
       r.unstable = true;
-      ended_ = true;
       std::copy(last_obs_.begin(), last_obs_.end(), obs.begin());
       return r;
     }
