@@ -129,6 +129,7 @@ void Archive::check_writing(std::string_view name) const {
 
 void Archive::take(void* p, size_t n, std::string_view name) {
   if (payload_.size() - pos_ < n) fail(name, "the payload ends inside this field");
+  if (n == 0) return;  // an empty vector's data() may be null, which memcpy does not take
   std::memcpy(p, payload_.data() + pos_, n);
   pos_ += n;
 }

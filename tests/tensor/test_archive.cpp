@@ -104,3 +104,17 @@ TEST_CASE("a reader that expects other fields or shapes fails naming the field")
   CHECK_THROWS_WITH_AS(typed("sample/count", wrong_type), doctest::Contains("expected kind"),
                        RunError);
 }
+
+TEST_CASE("an empty vector field round-trips (its data() may be null)") {
+  // MuJoCo's act is empty for a model without stateful actuators; the sanitizer build catches
+  // a memcpy from or to a null pointer.
+  std::vector<double> empty, read_back;
+  Archive w = Archive::writer();
+  w("act", empty)("after", 2.5);
+  Archive r = Archive::reader(w.bytes(), "test");
+  double after = 0;
+  r("act", read_back)("after", after);
+  r.expect_end();
+  CHECK(read_back.empty());
+  CHECK(after == 2.5);
+}
