@@ -72,6 +72,7 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
         throw InputError("sweep: the cell " + r.env + "/" + r.variant + " is not a valid run: " +
                          e.what());
       }
+      r.env = cell.config.at("env").get<std::string>();  // --set env=... included
       // A cell that can never learn: refused under --strict, else warned about once.
       for (const std::string& w : find_agent(cell.agent).warnings(cell.config)) {
         const std::string what = "the cell " + r.env + "/" + r.variant + ": " + w;
