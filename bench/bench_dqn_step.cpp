@@ -151,8 +151,7 @@ void bm_dqn_gemms(benchmark::State& state, Variant v) {
 
 int main(int argc, char** argv) {
   // The peak first, then every variant with its GEMMs alone.
-  benchmark::RegisterBenchmark(orthorl::bench::kFmaPeakName, orthorl::bench::bm_fma_peak)
-      ->Unit(benchmark::kMicrosecond);
+  orthorl::bench::register_fma_peak();
   for (const Variant& v : kVariants) {
     benchmark::RegisterBenchmark(variant_name(v).c_str(), bm_dqn_step, v)
         ->Unit(benchmark::kMicrosecond);
@@ -164,10 +163,7 @@ int main(int argc, char** argv) {
 
   // Summary from the medians of this run: time, FLOPs, floor at peak, ratios to the floor.
   std::FILE* out = reporter.summary_stream();
-  const double peak =
-      orthorl::bench::kFmaFlopsPerCall / reporter.seconds(orthorl::bench::kFmaPeakName);
-  std::fprintf(out, "\nsingle-core fp32 peak (%s): %.1f GFLOP/s\n", orthorl::bench::kFmaPeakName,
-               peak * 1e-9);
+  const double peak = orthorl::bench::report_fma_peak(reporter);
   std::fprintf(out,
                "GEMM FLOPs = 2 fwd + bwd, fwd = 2N(OH + HH + [Hk] + kA), "
                "bwd = 2N(OH + 2HH + [Hk] + 2kA), N=%d O=%d H=%d A=%d\n",

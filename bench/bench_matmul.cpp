@@ -66,8 +66,7 @@ void bm_matmul(benchmark::State& state, MatmulShape s) {
 
 int main(int argc, char** argv) {
   // The peak first, then every shape.
-  benchmark::RegisterBenchmark(orthorl::bench::kFmaPeakName, orthorl::bench::bm_fma_peak)
-      ->Unit(benchmark::kMicrosecond);
+  orthorl::bench::register_fma_peak();
   for (const MatmulShape& s : kShapes)
     benchmark::RegisterBenchmark(shape_name(s).c_str(), bm_matmul, s)
         ->Unit(benchmark::kMicrosecond);
@@ -76,10 +75,7 @@ int main(int argc, char** argv) {
 
   // Summary from the medians of this run.
   std::FILE* out = reporter.summary_stream();
-  const double peak =
-      orthorl::bench::kFmaFlopsPerCall / reporter.seconds(orthorl::bench::kFmaPeakName);
-  std::fprintf(out, "\nsingle-core fp32 peak (%s): %.1f GFLOP/s\n", orthorl::bench::kFmaPeakName,
-               peak * 1e-9);
+  const double peak = orthorl::bench::report_fma_peak(reporter);
   std::fprintf(out, "%-26s %10s %10s %8s  %s\n", "shape", "us", "GFLOP/s", "of peak", "use");
   for (const MatmulShape& s : kShapes) {
     const double sec = reporter.seconds(shape_name(s));

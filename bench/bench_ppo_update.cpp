@@ -94,8 +94,7 @@ void bm_ppo_update(benchmark::State& state, Variant v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::RegisterBenchmark(orthorl::bench::kFmaPeakName, orthorl::bench::bm_fma_peak)
-      ->Unit(benchmark::kMicrosecond);
+  orthorl::bench::register_fma_peak();
   for (const Variant& v : kVariants)
     benchmark::RegisterBenchmark(variant_name(v).c_str(), bm_ppo_update, v)
         ->Unit(benchmark::kMillisecond);
@@ -104,10 +103,7 @@ int main(int argc, char** argv) {
 
   // Summary from the medians of this run: time, FLOPs, floor at peak, ratio to the floor.
   std::FILE* out = reporter.summary_stream();
-  const double peak =
-      orthorl::bench::kFmaFlopsPerCall / reporter.seconds(orthorl::bench::kFmaPeakName);
-  std::fprintf(out, "\nsingle-core fp32 peak (%s): %.1f GFLOP/s\n", orthorl::bench::kFmaPeakName,
-               peak * 1e-9);
+  const double peak = orthorl::bench::report_fma_peak(reporter);
   std::fprintf(out, "%-12s %9s %8s %8s %9s %8s\n", "variant", "update ms", "GFLOP", "GFLOP/s",
                "floor ms", "x floor");
   for (const Variant& v : kVariants) {

@@ -10,6 +10,9 @@
 #include <immintrin.h>
 
 #include <cstdint>
+#include <cstdio>
+
+#include "bench/median_reporter.hpp"
 
 namespace orthorl::bench {
 
@@ -80,6 +83,19 @@ inline void bm_fma_peak(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kFmaFlopsPerCall));
   state.counters["GFLOP/s"] = benchmark::Counter(
       double(state.iterations()) * kFmaFlopsPerCall * 1e-9, benchmark::Counter::kIsRate);
+}
+
+// Registers the peak's benchmark; called first, so that it runs before the ones it rates.
+inline void register_fma_peak() {
+  benchmark::RegisterBenchmark(kFmaPeakName, bm_fma_peak)->Unit(benchmark::kMicrosecond);
+}
+
+// This run's peak in FLOP/s, from its median, printed as the first line of the summary.
+inline double report_fma_peak(const MedianReporter& reporter) {
+  const double peak = kFmaFlopsPerCall / reporter.seconds(kFmaPeakName);
+  std::fprintf(reporter.summary_stream(), "\nsingle-core fp32 peak (%s): %.1f GFLOP/s\n",
+               kFmaPeakName, peak * 1e-9);
+  return peak;
 }
 
 }  // namespace orthorl::bench
