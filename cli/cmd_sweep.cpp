@@ -29,7 +29,7 @@ std::string self_exe() {
 }
 
 struct SweepArgs {
-  std::string presets = "cartpole-dqn", ks = "none,1,2,3,4,8";
+  std::string presets = "cartpole-dqn", ks = "none,1,2,3,4,8", projections = "fixed";
   rl::SweepSpec spec;
   int jobs = 2;
   std::string slurm;
@@ -45,7 +45,8 @@ void add_sweep_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--k", a->ks, "Comma list of k; 'none' is the baseline")->capture_default_str();
   sub->add_option("--seeds", a->spec.seeds, "Seeds 0..N-1")->capture_default_str();
-  sub->add_option("--projection", a->spec.projection, "Mode of the bottlenecked variants")
+  sub->add_option("--projection", a->projections,
+                  "Mode of the bottlenecked variants, or a comma list (fixed, trainable, gaussian)")
       ->capture_default_str();
   sub->add_option("--init", a->spec.projection_init, "qr, svd or polar")->capture_default_str();
   sub->add_option("--steps", a->spec.steps, "Total env steps per run (default: the preset's)");
@@ -61,6 +62,7 @@ void add_sweep_command(CLI::App& app) {
   sub->callback([a] {
     a->spec.presets = split(a->presets);
     a->spec.ks = split(a->ks);
+    a->spec.projections = split(a->projections);
     const std::string exe = self_exe();
     if (a->emit_slurm) {
       const std::string script = rl::emit_slurm(a->spec, exe);

@@ -31,6 +31,8 @@ namespace fs = std::filesystem;
 std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
   if (spec.presets.empty()) throw InputError("sweep: no preset given");
   if (spec.ks.empty()) throw InputError("sweep: no k given (e.g. --k none,1,2)");
+  if (spec.projections.empty())
+    throw InputError("sweep: no projection mode given (e.g. --projection fixed,gaussian)");
   if (spec.seeds < 1)
     throw InputError("sweep: --seeds must be >= 1, got " + std::to_string(spec.seeds));
   if (spec.steps < 0)
@@ -39,11 +41,14 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
   for (const std::string& preset : spec.presets) {
     const Preset& base = find_preset(preset);
     for (const std::string& ks : spec.ks) {
-      SweepRun r;
-      r.preset = preset;
-      r.env = base.config.at("env").get<std::string>();
+      // One cell per k and projection mode; the baseline is one cell whatever the modes.
+      std::vector<SweepRun> cells;
+      SweepRun cell_of_k;
+      cell_of_k.preset = preset;
+      cell_of_k.env = base.config.at("env").get<std::string>();
       if (ks == "none") {
-        r.projection = "none";
+        cell_of_k.projection = "none";
+        cells.push_back(cell_of_k);
       } else {
         size_t used = 0;
         int k = 0;
@@ -55,40 +60,51 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
         if (used != ks.size() || k < 1)
           throw InputError("sweep: k '" + ks + "' is not accepted; accepted: none or an "
                            "integer >= 1");
-        r.projection = spec.projection;
-        r.k = k;
+        cell_of_k.k = k;
+        for (const std::string& projection : spec.projections) {
+          if (projection == "none")
+            throw InputError("sweep: --projection none is not a bottlenecked mode (the baseline "
+                             "is --k none); accepted: fixed, trainable, gaussian");
+          cell_of_k.projection = projection;
+          cells.push_back(cell_of_k);
+        }
       }
-      r.variant = variant_name(r.projection, r.k);
-      // The cell's config, resolved and validated now, before any run starts.
-      ConfigRequest request{preset, "", {"projection=" + r.projection,
-                                         "projection_init=" + spec.projection_init}};
-      if (r.projection != "none") request.overrides.push_back("k=" + std::to_string(r.k));
-      if (spec.steps > 0) request.overrides.push_back("total_timesteps=" + std::to_string(spec.steps));
-      request.overrides.insert(request.overrides.end(), spec.overrides.begin(), spec.overrides.end());
-      ResolvedConfig cell;
-      try {
-        cell = resolve_config(request);
-      } catch (const InputError& e) {
-        throw InputError("sweep: the cell " + r.env + "/" + r.variant + " is not a valid run: " +
-                         e.what());
-      }
-      r.env = cell.config.at("env").get<std::string>();  // --set env=... included
-      // A cell that can never learn: refused under --strict, else warned about once.
-      for (const std::string& w : find_agent(cell.agent).warnings(cell.config)) {
-        const std::string what = "the cell " + r.env + "/" + r.variant + ": " + w;
-        if (spec.strict) throw InputError("sweep --strict: " + what);
-        r.warnings.push_back(what);
-      }
-      for (int seed = 0; seed < spec.seeds; ++seed) {
-        SweepRun s = r;
-        s.seed = seed;
-        s.dir = run_dir(spec.out, s.env, s.variant, seed);
-        s.argv = {"train", "--preset", preset, "--projection", s.projection, "--init",
-                  spec.projection_init, "--seed", std::to_string(seed), "--out", s.dir};
-        if (s.projection != "none") s.argv.insert(s.argv.end(), {"--k", std::to_string(s.k)});
-        if (spec.steps > 0) s.argv.insert(s.argv.end(), {"--steps", std::to_string(spec.steps)});
-        for (const auto& o : spec.overrides) s.argv.insert(s.argv.end(), {"--set", o});
-        runs.push_back(s);
+      for (SweepRun& r : cells) {
+        r.variant = variant_name(r.projection, r.k);
+        // The cell's config, resolved and validated now, before any run starts.
+        ConfigRequest request{preset, "", {"projection=" + r.projection,
+                                           "projection_init=" + spec.projection_init}};
+        if (r.projection != "none") request.overrides.push_back("k=" + std::to_string(r.k));
+        if (spec.steps > 0)
+          request.overrides.push_back("total_timesteps=" + std::to_string(spec.steps));
+        request.overrides.insert(request.overrides.end(), spec.overrides.begin(),
+                                 spec.overrides.end());
+        ResolvedConfig cell;
+        try {
+          cell = resolve_config(request);
+        } catch (const InputError& e) {
+          throw InputError("sweep: the cell " + r.env + "/" + r.variant + " is not a valid run: " +
+                           e.what());
+        }
+        r.env = cell.config.at("env").get<std::string>();  // --set env=... included
+        // A cell that can never learn: refused under --strict, else warned about once.
+        for (const std::string& w : find_agent(cell.agent).warnings(cell.config)) {
+          const std::string what = "the cell " + r.env + "/" + r.variant + ": " + w;
+          if (spec.strict) throw InputError("sweep --strict: " + what);
+          r.warnings.push_back(what);
+        }
+        for (int seed = 0; seed < spec.seeds; ++seed) {
+          SweepRun s = r;
+          s.seed = seed;
+          s.dir = run_dir(spec.out, s.env, s.variant, seed);
+          s.argv = {"train", "--preset", preset, "--projection", s.projection, "--init",
+                    spec.projection_init, "--seed", std::to_string(seed), "--out", s.dir};
+          if (s.projection != "none") s.argv.insert(s.argv.end(), {"--k", std::to_string(s.k)});
+          if (spec.steps > 0)
+            s.argv.insert(s.argv.end(), {"--steps", std::to_string(spec.steps)});
+          for (const auto& o : spec.overrides) s.argv.insert(s.argv.end(), {"--set", o});
+          runs.push_back(s);
+        }
       }
     }
   }
@@ -96,6 +112,11 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
 }
 
 namespace {
+
+// One mode as a string (as sweep.json has always recorded it), several as a list.
+nlohmann::json projections_json(const std::vector<std::string>& modes) {
+  return modes.size() == 1 ? nlohmann::json(modes[0]) : nlohmann::json(modes);
+}
 
 nlohmann::json spec_json(const SweepSpec& s) {
   std::string agents;
@@ -105,7 +126,8 @@ nlohmann::json spec_json(const SweepSpec& s) {
   }
   return {{"algorithm", agents},         {"presets", s.presets},
           {"ks", s.ks},                  {"seeds", s.seeds},
-          {"projection", s.projection},  {"projection_init", s.projection_init},
+          {"projection", projections_json(s.projections)},
+          {"projection_init", s.projection_init},
           {"overrides", s.overrides},    {"steps", s.steps}};
 }
 

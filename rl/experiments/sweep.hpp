@@ -22,7 +22,7 @@ struct SweepSpec {
   std::vector<std::string> presets;    // one per env, e.g. {"cartpole-dqn", "acrobot-dqn"}
   std::vector<std::string> ks;         // "none" for the baseline, else integers
   int seeds = 10;                      // seeds 0 .. seeds-1
-  std::string projection = "fixed";    // the mode of the non-baseline variants
+  std::vector<std::string> projections = {"fixed"};  // the modes of the non-baseline variants
   std::string projection_init = "qr";
   std::vector<std::string> overrides;  // key=value applied to every run
   int64_t steps = 0;                   // total_timesteps override; 0 keeps the preset's
@@ -38,7 +38,8 @@ struct SweepRun {
   std::vector<std::string> warnings;  // why its cell can never learn (AgentEntry::warnings)
 };
 
-// The grid in a fixed order (env, variant, seed), each with its directory and command.
+// The grid in a fixed order (env, k, projection mode, seed; the baseline once per env), each
+// run with its directory and command.
 std::vector<SweepRun> plan_sweep(const SweepSpec& spec);
 
 // Writes (or checks against) <out>/sweep.json; throws std::invalid_argument when the directory

@@ -101,6 +101,23 @@ TEST_CASE("sweep, rerun and report write parseable files and refuse a different 
   CHECK(nlohmann::json::parse(read_file(out + "/scores_rliable.json")).is_object());
 }
 
+TEST_CASE("a sweep over two projection modes runs both, and the report tables both") {
+  const std::string out = tmpdir("sweep_modes");
+  REQUIRE(run({"sweep", "--preset", "cartpole-dqn", "--k", "none,2", "--seeds", "1",
+               "--projection", "fixed,gaussian", "--steps", "2000", "--set",
+               "learning_starts=500", "--set", "num_evals=2", "--set", "test_envs=4", "--jobs",
+               "2", "--out", out}) == 0);
+  for (const char* v : {"none", "fixed-k2", "gaussian-k2"})
+    CHECK(fs::exists(out + "/CartPole-v1/" + v + "/seed0/summary.json"));
+  CHECK(nlohmann::json::parse(read_file(out + "/sweep.json"))["projection"] ==
+        nlohmann::json::array({"fixed", "gaussian"}));
+  REQUIRE(run({"report", out, "--no-plots", "--resamples", "100"}) == 0);
+  const nlohmann::json report = nlohmann::json::parse(read_file(out + "/report.json"));
+  std::vector<std::string> modes;
+  for (const auto& row : report["table"]) modes.push_back(row["projection"].get<std::string>());
+  CHECK(modes == std::vector<std::string>{"none", "fixed", "gaussian"});
+}
+
 TEST_CASE("bad input stops with one sentence and status 2") {
   const std::string out = tmpdir("bad");
   const std::string log = out + ".log";
@@ -212,7 +229,7 @@ TEST_CASE("a sweep whose grid cannot run is refused before any run starts") {
   const std::string out = tmpdir("bad_grid");
   const std::string log = out + ".log";
   CHECK(run({"sweep", "--preset", "cartpole-dqn", "--k", "2", "--seeds", "1", "--projection",
-             "fixed,gaussian", "--out", out},
+             "fixed,orthogonal", "--out", out},
             log) == 2);
   CHECK(read_file(log).find("accepted: none, fixed, trainable, gaussian") != std::string::npos);
   CHECK(!fs::exists(out + "/CartPole-v1"));
