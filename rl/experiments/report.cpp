@@ -160,11 +160,13 @@ std::vector<fs::path> sorted_subdirs(const fs::path& dir) {
   return out;
 }
 
-std::map<GroupKey, Group> scan_sweep(const std::string& sweep, Report& report) {
+// The finished runs of one sweep directory, added to groups; a run whose (env, variant, seed)
+// an earlier directory already gave is refused, naming both (`from` holds where each came from).
+void scan_sweep(const std::string& sweep, Report& report, std::map<GroupKey, Group>& groups,
+                std::map<std::string, std::string>& from) {
   ORTHORL_CHECK_INPUT(fs::is_directory(sweep),
                 "report: sweep directory '" + sweep + "' does not exist or is not a directory");
-  std::map<GroupKey, Group> groups;
-  int run_dirs = 0;
+  int run_dirs = 0, finished = 0;
   for (const fs::path& env_dir : sorted_subdirs(sweep)) {
     const std::string env = env_dir.filename().string();
     for (const fs::path& variant_dir : sorted_subdirs(env_dir)) {
@@ -179,24 +181,35 @@ std::map<GroupKey, Group> scan_sweep(const std::string& sweep, Report& report) {
       std::sort(seeds.begin(), seeds.end());
       for (const auto& [seed, dir] : seeds) {
         ++run_dirs;
-        if (auto run = read_run(dir.string(), env, variant, seed))
-          g.runs.push_back(std::move(*run));
-        else
+        auto run = read_run(dir.string(), env, variant, seed);
+        if (!run) {
           report.unfinished.push_back(dir.string());
+          continue;
+        }
+        const std::string cell = env + "/" + variant + "/seed" + std::to_string(seed);
+        const auto [at, fresh] = from.emplace(cell, sweep);
+        ORTHORL_CHECK_INPUT(fresh, "report: " + cell + " is in both '" + at->second + "' and '" +
+                                       sweep + "'; accepted: sweeps whose runs do not overlap");
+        g.runs.push_back(std::move(*run));
       }
-      report.finished_runs += int(g.runs.size());
-      if (!g.runs.empty())
-        groups.emplace(GroupKey{env, g.projection != "none", g.projection, g.k}, std::move(g));
+      finished += int(g.runs.size());
+      if (g.runs.empty()) continue;
+      Group& into = groups.try_emplace(GroupKey{env, g.projection != "none", g.projection, g.k},
+                                       Group{env, variant, g.projection, g.k, {}})
+                        .first->second;
+      for (RunData& r : g.runs) into.runs.push_back(std::move(r));
+      std::sort(into.runs.begin(), into.runs.end(),
+                [](const RunData& a, const RunData& b) { return a.seed < b.seed; });
     }
   }
+  report.finished_runs += finished;
   ORTHORL_CHECK_INPUT(run_dirs > 0,
                 "report: sweep directory '" + sweep +
                     "' holds no run directories "
                     "(<env>/<variant>/seed<s>/); expected the output of `orthorl sweep`");
-  ORTHORL_CHECK_INPUT(report.finished_runs > 0,
+  ORTHORL_CHECK_INPUT(finished > 0,
                 "report: none of the " + std::to_string(run_dirs) + " runs in '" + sweep +
                     "' has finished (no summary.json with status \"finished\")");
-  return groups;
 }
 
 // IQM and interval over seeds at every evaluation point of one metrics column; NaN where a seed
@@ -366,8 +379,16 @@ std::vector<std::string> caveat_lines(const Report& report) {
 }  // namespace
 
 Report write_report(const std::string& sweep_dir, const ReportOptions& options) {
+  return write_report(std::vector<std::string>{sweep_dir}, sweep_dir, options);
+}
+
+Report write_report(const std::vector<std::string>& sweep_dirs, const std::string& out_dir,
+                    const ReportOptions& options) {
+  ORTHORL_CHECK_INPUT(!sweep_dirs.empty(), "report: no sweep directory given");
   Report report;
-  const std::map<GroupKey, Group> groups = scan_sweep(sweep_dir, report);
+  std::map<GroupKey, Group> groups;
+  std::map<std::string, std::string> from;
+  for (const std::string& dir : sweep_dirs) scan_sweep(dir, report, groups, from);
   std::vector<std::string> envs;
   for (const auto& [key, g] : groups)
     if (envs.empty() || envs.back() != g.env) envs.push_back(g.env);
@@ -445,7 +466,7 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options) 
   const json rliable = rliable_scores(groups, envs, rliable_meta);
   const BootstrapOptions& b = options.bootstrap;
   const json out = {
-      {"sweep", sweep_dir},
+      {"sweep", sweep_dirs.size() == 1 ? json(sweep_dirs[0]) : json(sweep_dirs)},
       {"statistic", "IQM (25% trimmed mean) over seeds, stratified-bootstrap percentile interval"},
       {"bootstrap",
        {{"resamples", b.resamples},
@@ -459,9 +480,10 @@ Report write_report(const std::string& sweep_dir, const ReportOptions& options) 
       {"k_min", k_min},
       {"curves", curves},
       {"rliable", rliable_meta}};
-  atomic_write_file(sweep_dir + "/report.json", out.dump(1) + "\n");
-  atomic_write_file(sweep_dir + "/scores_rliable.json", rliable.dump(1) + "\n");
-  atomic_write_file(sweep_dir + "/report.md", format_report_markdown(report));
+  fs::create_directories(out_dir);
+  atomic_write_file(out_dir + "/report.json", out.dump(1) + "\n");
+  atomic_write_file(out_dir + "/scores_rliable.json", rliable.dump(1) + "\n");
+  atomic_write_file(out_dir + "/report.md", format_report_markdown(report));
   return report;
 }
 

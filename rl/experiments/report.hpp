@@ -80,6 +80,10 @@ struct Report {
 // report.md into it. Throws std::invalid_argument naming the path when the directory is missing,
 // holds no run directories, has no finished run, or holds malformed or inconsistent run files.
 Report write_report(const std::string& sweep_dir, const ReportOptions& options = {});
+// The report of several sweep directories as one (their runs pooled per env and variant),
+// written into out_dir; a run that two directories both hold is refused, naming both.
+Report write_report(const std::vector<std::string>& sweep_dirs, const std::string& out_dir,
+                    const ReportOptions& options = {});
 
 // The table and k_min as aligned text, for the terminal.
 std::string format_report(const Report& report);

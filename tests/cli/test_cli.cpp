@@ -118,6 +118,31 @@ TEST_CASE("a sweep over two projection modes runs both, and the report tables bo
   CHECK(modes == std::vector<std::string>{"none", "fixed", "gaussian"});
 }
 
+TEST_CASE("report pools several sweeps into one table, and refuses runs they share") {
+  const std::string a = tmpdir("pool_a"), b = tmpdir("pool_b"), out = tmpdir("pool_out");
+  const auto sweep = [](const std::string& ks, const std::string& dir) {
+    return std::vector<std::string>{"sweep", "--preset", "cartpole-dqn", "--k", ks, "--seeds",
+                                    "1", "--steps", "2000", "--set", "learning_starts=500",
+                                    "--set", "num_evals=2", "--set", "test_envs=4", "--jobs",
+                                    "2", "--out", dir};
+  };
+  REQUIRE(run(sweep("none", a)) == 0);
+  REQUIRE(run(sweep("2", b)) == 0);
+  const std::string log = out + ".log";
+  CHECK(run({"report", a, b, "--no-plots", "--resamples", "100"}, log) == 2);
+  CHECK(read_file(log).find("give --out DIR") != std::string::npos);
+  REQUIRE(run({"report", a, b, "--out", out, "--no-plots", "--resamples", "100"}) == 0);
+  const nlohmann::json report = nlohmann::json::parse(read_file(out + "/report.json"));
+  std::vector<std::string> variants;
+  for (const auto& row : report["table"]) variants.push_back(row["variant"].get<std::string>());
+  CHECK(variants == std::vector<std::string>{"none", "fixed-k2"});
+  CHECK(report["sweep"] == nlohmann::json::array({a, b}));
+  CHECK(report["k_min"]["CartPole-v1"].contains("baseline"));
+  // The same sweep twice: its runs would count twice, so it is refused.
+  CHECK(run({"report", a, a, "--out", out, "--no-plots"}, log) == 2);
+  CHECK(read_file(log).find("CartPole-v1/none/seed0 is in both") != std::string::npos);
+}
+
 TEST_CASE("bad input stops with one sentence and status 2") {
   const std::string out = tmpdir("bad");
   const std::string log = out + ".log";
