@@ -6,11 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -176,15 +176,35 @@ pid_t spawn_run(const std::string& exe, const SweepRun& r) {
 
 }  // namespace
 
+namespace {
+// Whether grid `mine` is grid `theirs` grown: as many seeds or more, every k of theirs among
+// its k, and everything else the same.
+bool grows(const nlohmann::json& theirs, const nlohmann::json& mine) {
+  nlohmann::json rest_theirs = theirs, rest_mine = mine;
+  for (nlohmann::json* j : {&rest_theirs, &rest_mine}) {
+    j->erase("ks");
+    j->erase("seeds");
+  }
+  if (rest_theirs != rest_mine || !theirs.contains("ks") || !theirs.contains("seeds") ||
+      mine.at("seeds").get<int>() < theirs.at("seeds").get<int>())
+    return false;
+  for (const auto& k : theirs.at("ks"))
+    if (std::find(mine.at("ks").begin(), mine.at("ks").end(), k) == mine.at("ks").end())
+      return false;
+  return true;
+}
+}  // namespace
+
 void claim_sweep_dir(const SweepSpec& spec) {
   const std::string path = spec.out + "/sweep.json";
   const nlohmann::json mine = spec_json(spec);
   if (fs::exists(path)) {
     const auto theirs = nlohmann::json::parse(read_file(path));
-    if (theirs != mine)
+    if (theirs == mine) return;
+    if (!grows(theirs, mine))
       throw InputError("sweep: " + spec.out + " holds a sweep with a different grid or config (" +
-                       theirs.dump() + "); refusing to mix runs: use another --out");
-    return;
+                       theirs.dump() + "); a sweep may only grow, by more seeds or more k with "
+                       "the rest unchanged; refusing to mix runs: use another --out");
   }
   fs::create_directories(spec.out);
   atomic_write_file(path, mine.dump(2) + "\n");

@@ -95,6 +95,16 @@ TEST_CASE("sweep, rerun and report write parseable files and refuse a different 
   auto other = sweep;
   other[4] = "none,4";
   CHECK(run(other) == 2);
+  // A grown grid (one more k, one more seed) runs only what it adds.
+  auto grown = sweep;
+  grown[4] = "none,2,4";
+  grown[6] = "3";
+  REQUIRE(run(grown, log) == 0);
+  CHECK(read_file(log).find("9 runs, 4 already finished, 5 finished now") != std::string::npos);
+  CHECK(nlohmann::json::parse(read_file(out + "/sweep.json"))["seeds"] == 3);
+  auto shrunk = grown;
+  shrunk[6] = "2";
+  CHECK(run(shrunk) == 2);
   // The report reads it all.
   REQUIRE(run({"report", out, "--no-plots", "--resamples", "1000"}) == 0);
   CHECK(nlohmann::json::parse(read_file(out + "/report.json")).is_object());
