@@ -63,6 +63,7 @@ std::vector<std::string> learning_warnings(const DqnExperiment& e) {
 void validate(const DqnExperiment& e) {
   validate(e.run);
   validate(e.network);
+  require_discrete_actions(e.run, "DQN");
   const DqnConfig& c = e.algo;
   require(c.gamma >= 0 && c.gamma <= 1, "gamma must be in [0, 1], got " + std::to_string(c.gamma));
   require(c.lr > 0, "lr must be > 0, got " + std::to_string(c.lr));

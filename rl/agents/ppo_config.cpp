@@ -2,7 +2,6 @@
 
 #include <string>
 
-#include "envs/registry.hpp"
 #include "rl/core/run_writer.hpp"
 
 namespace orthorl::rl {
@@ -32,11 +31,7 @@ std::string num(double v) { return format_number(v); }
 void validate(const PpoExperiment& e) {
   validate(e.run);
   validate(e.network);
-  const envs::Space actions =
-      envs::make(e.run.env, envs::EnvOptions::parse(e.run.env_option_list()))->action_space();
-  require(actions.kind == envs::Space::Kind::kDiscrete,
-          "env " + e.run.env + " has " + actions.str() +
-              " actions; this PPO needs a discrete action space");
+  require_discrete_actions(e.run, "this PPO");
   const PpoConfig& c = e.algo;
   require(c.num_steps >= 1 && c.update_epochs >= 1 && c.num_minibatches >= 1,
           "num_steps, update_epochs and num_minibatches must be >= 1");

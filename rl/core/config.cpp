@@ -56,6 +56,14 @@ void require(bool ok, const std::string& what) {
 }
 }  // namespace
 
+void require_discrete_actions(const RunConfig& c, const std::string& agent) {
+  const envs::Space actions =
+      envs::make(c.env, envs::EnvOptions::parse(c.env_option_list()))->action_space();
+  if (actions.kind != envs::Space::Kind::kDiscrete)
+    throw InputError("config: env " + c.env + " has " + actions.str() + " actions; " + agent +
+                     " needs a discrete action space");
+}
+
 void validate(const RunConfig& c) {
   const auto options = c.env_option_list();
   envs::make(c.env, envs::EnvOptions::parse(options));  // throws naming the id or the option

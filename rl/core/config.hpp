@@ -162,6 +162,9 @@ inline void from_json(const nlohmann::json& j, NetworkConfig& c) { keys_from_jso
 
 // Range checks; throw InputError naming the key, its value and what is accepted.
 void validate(const RunConfig& c);
+// After validate(c): InputError unless c's env has a Discrete action space, naming the env, its
+// actions and the agent that needs them.
+void require_discrete_actions(const RunConfig& c, const std::string& agent);
 void validate(const NetworkConfig& c);
 
 // A whole experiment config of one agent: its three parts, flat in JSON.

@@ -163,6 +163,9 @@ TEST_CASE("bad input stops with one sentence and status 2") {
   CHECK(run({"train", "--set", "lr=fast", "--out", out}, log) == 2);
   CHECK(run({"train", "--projection", "frozen", "--out", out}, log) == 2);
   CHECK(run({"train", "--set", "env=Pong-v5", "--out", out}, log) == 2);
+  // An env DQN cannot act in is refused before the run directory is made.
+  CHECK(run({"train", "--set", "env=Pendulum-v1", "--out", out + "/pendulum"}, log) == 2);
+  CHECK(!fs::exists(out + "/pendulum"));
   CHECK(run({"train", "--out", out, "--resume"}, log) == 2);
   CHECK(run({"train", "--steps", "0", "--out", out}, log) == 2);
   CHECK(run({"train", "--steps", "-5", "--out", out}, log) == 2);
@@ -181,6 +184,8 @@ TEST_CASE("bad input stops with one sentence and status 2") {
   CHECK(text.find("--steps -5; accepted") != std::string::npos);
   CHECK(text.find("--seed -1; accepted: an integer >= 0") != std::string::npos);
   CHECK(text.find("the baseline has no bottleneck") != std::string::npos);
+  CHECK(text.find("env Pendulum-v1 has Box(1,) float32 actions; DQN needs a discrete action "
+                  "space") != std::string::npos);
 }
 
 TEST_CASE("a run that fails for another reason exits 1 and loses nothing") {
