@@ -1,4 +1,4 @@
-// orthorl sweep: the (env x k x seed) grid on a local process pool, or as a Slurm array.
+// orthorl sweep: the (env x setting x k x seed) grid on a local process pool, or as a Slurm array.
 #include <unistd.h>
 
 #include <climits>
@@ -32,7 +32,7 @@ struct SweepArgs {
   std::string presets = "cartpole-dqn", ks = "none,1,2,3,4,8", projections = "fixed";
   rl::SweepSpec spec;
   int jobs = 2;
-  std::string slurm;
+  std::vector<std::string> grid;
   bool emit_slurm = false, quiet = false;
 };
 
@@ -51,6 +51,9 @@ void add_sweep_command(CLI::App& app) {
   sub->add_option("--init", a->spec.projection_init, "qr, svd or polar")->capture_default_str();
   sub->add_option("--steps", a->spec.steps, "Total env steps per run (default: the preset's)");
   sub->add_option("--set", a->spec.overrides, "Override a preset key in every run");
+  sub->add_option("--grid", a->grid,
+                  "Sweep a preset key too, key=v1,v2 (repeatable: every combination); runs go "
+                  "to <env>/<variant>+<key>=<value>/seed<s>, each setting with its own k_min");
   sub->add_option("--jobs", a->jobs, "Runs at once on this machine")->capture_default_str();
   sub->add_option("--out", a->spec.out, "Sweep directory")->required();
   sub->add_flag("--quiet", a->quiet,
@@ -63,6 +66,7 @@ void add_sweep_command(CLI::App& app) {
     a->spec.presets = split(a->presets);
     a->spec.ks = split(a->ks);
     a->spec.projections = split(a->projections);
+    for (const std::string& g : a->grid) a->spec.grid.push_back(rl::parse_grid_axis(g));
     const std::string exe = self_exe();
     if (a->emit_slurm) {
       const std::string script = rl::emit_slurm(a->spec, exe);

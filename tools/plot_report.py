@@ -2,7 +2,7 @@
 """Plots of a sweep's report: python3 tools/plot_report.py SWEEP_DIR.
 
 Reads SWEEP_DIR/report.json (written by `orthorl report`, layout in rl/report.hpp) and writes
-into SWEEP_DIR, one panel per env:
+into SWEEP_DIR, one panel per env (per env and setting for a sweep with --grid):
   learning_curves.png   IQM eval return over env steps, 95% CI bands, one line per variant
   final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band,
                         the recovery bar (the threshold a fixed k's IQM must reach) and each
@@ -31,7 +31,25 @@ def values(xs):
 
 
 def label(c):
-    return "none (baseline)" if c["projection"] == "none" else c["variant"]
+    return "none (baseline)" if c["projection"] == "none" else c["variant"].split("+")[0]
+
+
+def cells(report):
+    """The panels: (env, setting) in table order; setting is "" without a --grid."""
+    out = []
+    for r in report["table"]:
+        cell = (r["env"], r.get("setting", ""))
+        if cell not in out:
+            out.append(cell)
+    return out
+
+
+def in_cell(items, cell):
+    return [c for c in items if (c["env"], c.get("setting", "")) == cell]
+
+
+def title(cell):
+    return cell[0] + (" [%s]" % cell[1] if cell[1] else "")
 
 
 def styles(curves):
@@ -56,11 +74,11 @@ def panels(n):
 
 
 def plot_curves(report, key, ylabel, path, ylim=None, scale=None):
-    """One panel per env; scale(c) multiplies a curve's values (and sets a log2 axis)."""
-    envs = report["envs"]
-    fig, axes = panels(len(envs))
-    for ax, env in zip(axes, envs):
-        curves = [c for c in report["curves"] if c["env"] == env]
+    """One panel per cell; scale(c) multiplies a curve's values (and sets a log2 axis)."""
+    grid = cells(report)
+    fig, axes = panels(len(grid))
+    for ax, cell in zip(axes, grid):
+        curves = in_cell(report["curves"], cell)
         style = styles(curves)
         for c in curves:
             x = values(c["env_steps"])
@@ -71,7 +89,7 @@ def plot_curves(report, key, ylabel, path, ylim=None, scale=None):
             s = style[c["variant"]]
             ax.plot(x, mid, label="%s (n=%d)" % (label(c), c["n_seeds"]), **s)
             ax.fill_between(x, lo, hi, color=s["color"], alpha=0.15, linewidth=0)
-        ax.set_title(env)
+        ax.set_title(title(cell))
         ax.set_xlabel("env steps")
         ax.set_ylabel(ylabel)
         if ylim:
@@ -96,10 +114,10 @@ def plot_effective_rank(report, path):
 
 
 def plot_final_vs_k(report, path):
-    envs = report["envs"]
-    fig, axes = panels(len(envs))
-    for ax, env in zip(axes, envs):
-        rows = [r for r in report["table"] if r["env"] == env]
+    grid = cells(report)
+    fig, axes = panels(len(grid))
+    for ax, cell in zip(axes, grid):
+        rows = in_cell(report["table"], cell)
         base = [r for r in rows if r["projection"] == "none"]
         if base:
             b = base[0]
@@ -114,7 +132,7 @@ def plot_final_vs_k(report, path):
                             [r["ci_high"] - r["iqm"] for r in pr]])
             ax.errorbar(k, mid, yerr=err, marker="o", capsize=3, label=projection)
         # The recovery bar, and which fixed k clear it (both rules: report.json "recovery_rule").
-        rule = report["k_min"].get(env, {})
+        rule = report["k_min"].get(cell[0] + ("+" + cell[1] if cell[1] else ""), {})
         if rule.get("threshold") is not None:
             ax.axhline(rule["threshold"], color="tab:green", linestyle="--", linewidth=1,
                        label="recovery bar %.4g" % rule["threshold"])
@@ -133,7 +151,7 @@ def plot_final_vs_k(report, path):
             ax.set_xscale("log", base=2)
             ax.set_xticks(ks)
             ax.set_xticklabels([str(k) for k in ks])
-        ax.set_title(env)
+        ax.set_title(title(cell))
         ax.set_xlabel("bottleneck dimension k")
         ax.set_ylabel("final IQM eval return")
         ax.grid(alpha=0.3)

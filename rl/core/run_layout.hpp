@@ -6,7 +6,10 @@
 //                                           with a different config)
 //   <sweep>/<env>/<variant>/seed<s>/        one run directory per (env, variant, seed), where
 //                                           variant = "none" for the baseline, or
-//                                           "<projection>-k<k>" (e.g. "fixed-k2", "gaussian-k4")
+//                                           "<projection>-k<k>" (e.g. "fixed-k2", "gaussian-k4"),
+//                                           followed, in a sweep with --grid, by its setting:
+//                                           "+<key>=<value>" per grid key, in the grid's order
+//                                           (e.g. "fixed-k2+lr=1e-4", "none+lr=1e-4")
 // A run directory:
 //   config.json     the fully resolved config, with build and machine metadata
 //   metrics.csv     one row per evaluation, columns named in its header: first the run's
@@ -19,7 +22,8 @@
 //   summary.json    final figures: {"env", "variant", "projection", "k", "seed", "status":
 //                   "finished", "env_steps", "wall_seconds", "final_eval_return",
 //                   "final_normalized_effective_rank", ...}; present only once the run finished
-//   checkpoint/     state.ckpt (weights, optimizer, RNG, buffer, envs, counters; tensor/archive.hpp)
+//   checkpoint/     state.ckpt (weights, optimizer, RNG, buffer, envs, counters;
+//                   tensor/archive.hpp)
 //   .lock           held (flock) by the process training the run, so that a second process
 //                   refuses the directory and a sweep skips it as running elsewhere
 // Every file is written atomically (tensor/atomic_file.hpp).
@@ -29,9 +33,12 @@
 
 namespace orthorl::rl {
 
-// The variant directory name: "none", or "<projection>-k<k>".
-inline std::string variant_name(const std::string& projection, int k) {
-  return projection == "none" ? "none" : projection + "-k" + std::to_string(k);
+// The variant directory name: "none", or "<projection>-k<k>"; then "+<setting>" when the run
+// is one setting of a sweep's --grid (setting = "<key>=<value>[+<key>=<value>...]").
+inline std::string variant_name(const std::string& projection, int k,
+                                const std::string& setting = "") {
+  const std::string base = projection == "none" ? "none" : projection + "-k" + std::to_string(k);
+  return setting.empty() ? base : base + "+" + setting;
 }
 
 inline std::string run_dir(const std::string& sweep, const std::string& env,

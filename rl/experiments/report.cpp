@@ -35,31 +35,54 @@ struct RunData {
                                     // baseline); 0 when it does not say
 };
 
+// A variant directory's name, parsed (rl/core/run_layout.hpp).
+struct Variant {
+  std::string projection;  // none, fixed, trainable or gaussian
+  int k = 0;               // 0 for the baseline
+  std::string setting;     // the sweep's --grid values, or empty
+  // The variant without its setting, as the run's own summary.json names it.
+  std::string base() const { return variant_name(projection, k); }
+};
+
 // The finished runs of one (env, variant), by seed.
 struct Group {
-  std::string env, variant, projection;
-  int k = 0;
+  std::string env, variant;
+  Variant parsed;
   std::vector<RunData> runs;
 };
 
-// Table order: env, then the baseline, then projection and k.
-using GroupKey = std::tuple<std::string, bool, std::string, int>;
+// Table order: env, setting, then the baseline, then projection and k.
+using GroupKey = std::tuple<std::string, std::string, bool, std::string, int>;
 
-// "none" -> (none, 0); "<projection>-k<k>" -> (projection, k); anything else is not a variant.
-std::optional<std::pair<std::string, int>> parse_variant(const std::string& name) {
-  if (name == "none") return std::pair<std::string, int>{"none", 0};
-  const size_t at = name.rfind("-k");
+// "none" -> (none, 0); "<projection>-k<k>" -> (projection, k); either followed by
+// "+<setting>"; anything else is not a variant.
+std::optional<Variant> parse_variant(const std::string& name) {
+  const size_t plus = name.find('+');
+  Variant v;
+  if (plus != std::string::npos) {
+    v.setting = name.substr(plus + 1);
+    if (v.setting.empty() || v.setting.find('=') == std::string::npos) return std::nullopt;
+  }
+  const std::string base = name.substr(0, plus);
+  if (base == "none") {
+    v.projection = "none";
+    return v;
+  }
+  const size_t at = base.rfind("-k");
   if (at == std::string::npos || at == 0) return std::nullopt;
-  const std::string projection = name.substr(0, at);
-  if (!std::all_of(projection.begin(), projection.end(),
+  v.projection = base.substr(0, at);
+  if (!std::all_of(v.projection.begin(), v.projection.end(),
                    [](char c) { return c >= 'a' && c <= 'z'; }))
     return std::nullopt;
-  int k = 0;
-  const char* end = name.data() + name.size();
-  const auto [p, ec] = std::from_chars(name.data() + at + 2, end, k);
-  if (ec != std::errc() || p != end || k < 1 || variant_name(projection, k) != name)
-    return std::nullopt;
-  return std::pair<std::string, int>{projection, k};
+  const char* end = base.data() + base.size();
+  const auto [p, ec] = std::from_chars(base.data() + at + 2, end, v.k);
+  if (ec != std::errc() || p != end || v.k < 1 || v.base() != base) return std::nullopt;
+  return v;
+}
+
+// The name of one k_min cell: the env, and its setting when the sweep has a grid.
+std::string cell_name(const std::string& env, const std::string& setting) {
+  return setting.empty() ? env : env + "+" + setting;
 }
 
 // "seed<s>" -> s.
@@ -134,7 +157,8 @@ std::optional<RunData> read_run(const std::string& dir, const std::string& env,
   }
   ORTHORL_CHECK_INPUT(s.is_object(), "report: " + path + " is not a JSON object");
   if (s.value("status", std::string()) != "finished") return std::nullopt;
-  // A summary that names another env or variant is a run in the wrong place.
+  // A summary that names another env or variant is a run in the wrong place (a run knows its
+  // variant without the sweep's setting).
   for (const auto& [key, expected] : {std::pair{"env", env}, std::pair{"variant", variant}})
     ORTHORL_CHECK_INPUT(!s.contains(key) || s[key] == expected,
                   "report: " + path + " says " + key + " = " + s[key].dump() + " but lies in " +
@@ -173,7 +197,7 @@ void scan_sweep(const std::string& sweep, Report& report, std::map<GroupKey, Gro
       const std::string variant = variant_dir.filename().string();
       const auto parsed = parse_variant(variant);
       if (!parsed) continue;
-      Group g{env, variant, parsed->first, parsed->second, {}};
+      Group g{env, variant, *parsed, {}};
       std::vector<std::pair<int, fs::path>> seeds;
       for (const fs::path& seed_dir : sorted_subdirs(variant_dir))
         if (const auto s = parse_seed(seed_dir.filename().string()))
@@ -181,7 +205,7 @@ void scan_sweep(const std::string& sweep, Report& report, std::map<GroupKey, Gro
       std::sort(seeds.begin(), seeds.end());
       for (const auto& [seed, dir] : seeds) {
         ++run_dirs;
-        auto run = read_run(dir.string(), env, variant, seed);
+        auto run = read_run(dir.string(), env, parsed->base(), seed);
         if (!run) {
           report.unfinished.push_back(dir.string());
           continue;
@@ -194,9 +218,12 @@ void scan_sweep(const std::string& sweep, Report& report, std::map<GroupKey, Gro
       }
       finished += int(g.runs.size());
       if (g.runs.empty()) continue;
-      Group& into = groups.try_emplace(GroupKey{env, g.projection != "none", g.projection, g.k},
-                                       Group{env, variant, g.projection, g.k, {}})
-                        .first->second;
+      const Variant& v = g.parsed;
+      Group& into =
+          groups
+              .try_emplace(GroupKey{env, v.setting, v.projection != "none", v.projection, v.k},
+                           Group{env, variant, v, {}})
+              .first->second;
       for (RunData& r : g.runs) into.runs.push_back(std::move(r));
       std::sort(into.runs.begin(), into.runs.end(),
                 [](const RunData& a, const RunData& b) { return a.seed < b.seed; });
@@ -270,15 +297,18 @@ json k_json(const std::string& projection, int k) {
 // else a fixed variant's k; null for a baseline whose summaries do not say.
 json bottleneck_width(const Group& g) {
   if (g.runs[0].width > 0) return g.runs[0].width;
-  return g.projection == "none" ? json(nullptr) : json(g.k);
+  return g.parsed.projection == "none" ? json(nullptr) : json(g.parsed.k);
 }
 
-// k_min of one env from its table rows.
-EnvKMin env_k_min(const std::string& env, const std::vector<ReportRow>& table) {
-  EnvKMin out{env, std::nullopt, std::nullopt, "", 0};
+// k_min of one env and setting from its table rows.
+EnvKMin env_k_min(const std::string& env, const std::string& setting,
+                  const std::vector<ReportRow>& table) {
+  EnvKMin out{env, setting, std::nullopt, std::nullopt, "", 0};
   std::vector<KScore> fixed;
   for (const ReportRow& r : table) {
-    if (r.env != env || (r.projection != "none" && r.projection != "fixed")) continue;
+    if (r.env != env || r.setting != setting ||
+        (r.projection != "none" && r.projection != "fixed"))
+      continue;
     if (r.projection == "none") out.baseline = r.iqm;
     if (r.projection == "fixed") fixed.push_back({r.k, r.iqm});
     const int n = int(r.seeds.size());
@@ -390,13 +420,18 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
   std::map<std::string, std::string> from;
   for (const std::string& dir : sweep_dirs) scan_sweep(dir, report, groups, from);
   std::vector<std::string> envs;
-  for (const auto& [key, g] : groups)
+  std::vector<std::pair<std::string, std::string>> cells;  // (env, setting), in table order
+  for (const auto& [key, g] : groups) {
     if (envs.empty() || envs.back() != g.env) envs.push_back(g.env);
+    if (cells.empty() || cells.back() != std::pair{g.env, g.parsed.setting})
+      cells.emplace_back(g.env, g.parsed.setting);
+  }
 
   // The table: final scores, IQM and interval per (env, variant).
   json table = json::array();
   for (const auto& [key, g] : groups) {
-    ReportRow row{g.env, g.variant, g.projection, g.k, {}, {}, {}, ""};
+    ReportRow row{g.env, g.variant, g.parsed.projection, g.parsed.k, g.parsed.setting,
+                  {},    {},        {},                  ""};
     Scores s(Eigen::Index(g.runs.size()), 1);
     for (size_t r = 0; r < g.runs.size(); ++r) {
       row.seeds.push_back(g.runs[r].seed);
@@ -409,6 +444,7 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
                      {"variant", row.variant},
                      {"projection", row.projection},
                      {"k", k_json(row.projection, row.k)},
+                     {"setting", row.setting},
                      {"n_seeds", row.seeds.size()},
                      {"seeds", row.seeds},
                      {"final_scores", row.scores},
@@ -419,19 +455,21 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
     report.table.push_back(std::move(row));
   }
 
-  // k_min per env against its baseline, over the fixed-projection variants.
+  // k_min per env and setting against its baseline, over the fixed-projection variants.
   json k_min = json::object();
-  for (const std::string& env : envs) {
-    EnvKMin m = env_k_min(env, report.table);
+  for (const auto& [env, setting] : cells) {
+    EnvKMin m = env_k_min(env, setting, report.table);
     json candidates = json::array();
     for (const ReportRow& r : report.table)
-      if (r.env == env && r.projection == "fixed")
+      if (r.env == env && r.setting == setting && r.projection == "fixed")
         candidates.push_back({{"k", r.k},
                               {"iqm", r.iqm.point},
                               {"ci_low", r.iqm.low},
                               {"ci_high", r.iqm.high},
                               {"recovers", m.baseline && recovers(*m.baseline, r.iqm)}});
-    k_min[env] = {
+    k_min[cell_name(env, setting)] = {
+        {"env", env},
+        {"setting", setting},
         {"k_min", m.k_min ? json(*m.k_min) : json(nullptr)},
         {"baseline", m.baseline ? interval_json(*m.baseline) : json(nullptr)},
         {"threshold", m.baseline ? json(recovery_threshold(m.baseline->point)) : json(nullptr)},
@@ -452,8 +490,9 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
     curves.push_back(
         {{"env", g.env},
          {"variant", g.variant},
-         {"projection", g.projection},
-         {"k", k_json(g.projection, g.k)},
+         {"projection", g.parsed.projection},
+         {"k", k_json(g.parsed.projection, g.parsed.k)},
+         {"setting", g.parsed.setting},
          {"bottleneck_width", bottleneck_width(g)},
          {"n_seeds", g.runs.size()},
          {"env_steps", g.runs[0].env_steps},
@@ -487,38 +526,59 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
   return report;
 }
 
+namespace {
+
+// Whether the table has a --grid setting column.
+bool has_settings(const Report& report) {
+  return std::any_of(report.table.begin(), report.table.end(),
+                     [](const ReportRow& r) { return !r.setting.empty(); });
+}
+
+}  // namespace
+
 std::string format_report(const Report& report) {
+  const bool settings = has_settings(report);
+  size_t width = 7;  // "setting"
+  for (const ReportRow& r : report.table) width = std::max(width, r.setting.size());
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-20s %-10s %4s %6s %10s %10s %10s\n", "env", "projection", "k",
-                "seeds", "IQM", "CI low", "CI high");
+  auto setting_column = [&](const std::string& s) {
+    return settings ? s + std::string(width + 1 - s.size(), ' ') : std::string();
+  };
+  std::snprintf(line, sizeof line, "%-20s %s%-10s %4s %6s %10s %10s %10s\n", "env",
+                setting_column("setting").c_str(), "projection", "k", "seeds", "IQM", "CI low",
+                "CI high");
   out += line;
   for (const ReportRow& r : report.table) {
-    std::snprintf(line, sizeof line, "%-20s %-10s %4s %6zu %10s %10s %10s\n", r.env.c_str(),
-                  r.projection.c_str(), k_text(r).c_str(), r.seeds.size(),
-                  number(r.iqm.point).c_str(), number(r.iqm.low).c_str(),
+    std::snprintf(line, sizeof line, "%-20s %s%-10s %4s %6zu %10s %10s %10s\n", r.env.c_str(),
+                  setting_column(r.setting).c_str(), r.projection.c_str(), k_text(r).c_str(),
+                  r.seeds.size(), number(r.iqm.point).c_str(), number(r.iqm.low).c_str(),
                   number(r.iqm.high).c_str());
     out += line;
   }
   for (const std::string& c : caveat_lines(report)) out += "caveat, " + c + "\n";
   out += "\n";
-  for (const EnvKMin& m : report.k_min) out += "k_min " + m.env + ": " + k_min_text(m) + "\n";
+  for (const EnvKMin& m : report.k_min)
+    out += "k_min " + cell_name(m.env, m.setting) + ": " + k_min_text(m) + "\n";
   out += std::to_string(report.finished_runs) + " runs finished, " +
          std::to_string(report.unfinished.size()) + " unfinished\n";
   return out;
 }
 
 std::string format_report_markdown(const Report& report) {
-  std::string out =
-      "| env | projection | k | seeds | IQM | CI low | CI high |\n"
-      "|---|---|---:|---:|---:|---:|---:|\n";
+  const bool settings = has_settings(report);
+  std::string out = settings ? "| env | setting | projection | k | seeds | IQM | CI low | CI high |\n"
+                               "|---|---|---|---:|---:|---:|---:|---:|\n"
+                             : "| env | projection | k | seeds | IQM | CI low | CI high |\n"
+                               "|---|---|---:|---:|---:|---:|---:|\n";
   for (const ReportRow& r : report.table)
-    out += "| " + r.env + " | " + r.projection + " | " + k_text(r) + " | " +
-           std::to_string(r.seeds.size()) + " | " + number(r.iqm.point) + " | " +
-           number(r.iqm.low) + " | " + number(r.iqm.high) + " |\n";
+    out += "| " + r.env + " | " + (settings ? r.setting + " | " : "") + r.projection + " | " +
+           k_text(r) + " | " + std::to_string(r.seeds.size()) + " | " + number(r.iqm.point) +
+           " | " + number(r.iqm.low) + " | " + number(r.iqm.high) + " |\n";
   out += "\n";
   for (const std::string& c : caveat_lines(report)) out += "Caveat, " + c + ".\n\n";
-  for (const EnvKMin& m : report.k_min) out += "- k_min " + m.env + ": " + k_min_text(m) + "\n";
+  for (const EnvKMin& m : report.k_min)
+    out += "- k_min " + cell_name(m.env, m.setting) + ": " + k_min_text(m) + "\n";
   out += "\n" + std::to_string(report.finished_runs) + " runs finished, " +
          std::to_string(report.unfinished.size()) + " unfinished.\n";
   return out;

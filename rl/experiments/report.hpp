@@ -9,7 +9,8 @@
 //   - learning curves: at each metrics.csv row, the IQM and interval of eval_return_mean and of
 //     normalized_effective_rank over seeds (the runs of a variant must share their env_steps
 //     column; a point where some seed has no finite value is left out, null in the JSON).
-// Per env, k_min over the "fixed-k<k>" variants against that env's "none" baseline
+// Per env (and per --grid setting: "<variant>+<setting>" directories, one row and one k_min
+// per setting), k_min over the "fixed-k<k>" variants against that env's "none" baseline
 // (rl/statistics.hpp states the rule, with its handling of negative returns).
 // Caveats: a cell with too few seeds for its IQM or interval to mean what its name says gets a
 // caveat (few_runs_caveat), and a k_min whose cells have fewer seeds than the paper's protocol
@@ -48,9 +49,10 @@ struct ReportOptions {
 // One (env, variant) row of the table.
 struct ReportRow {
   std::string env;             // env id: the sweep's first directory level
-  std::string variant;         // "none" or "<projection>-k<k>"
+  std::string variant;         // "none" or "<projection>-k<k>", then "+<setting>" if any
   std::string projection;      // none, fixed, trainable or gaussian
   int k = 0;                   // bottleneck dimension; 0 for the baseline
+  std::string setting;         // the sweep's --grid values ("lr=1e-4"), or empty
   std::vector<int> seeds;      // finished seeds, ascending
   std::vector<double> scores;  // their final_eval_return, in the same order
   Interval iqm;                // IQM over seeds with its interval
@@ -58,9 +60,10 @@ struct ReportRow {
                                // (few_runs_caveat)
 };
 
-// The recovery threshold of one env.
+// The recovery threshold of one env (and --grid setting).
 struct EnvKMin {
   std::string env;
+  std::string setting;               // its --grid setting: each setting has its own baseline
   std::optional<Interval> baseline;  // the "none" row's IQM, if the sweep has one
   std::optional<int> k_min;          // smallest recovering fixed k, if any
   std::string note;                  // why there is no k_min, or empty
@@ -71,7 +74,7 @@ struct EnvKMin {
 
 struct Report {
   std::vector<ReportRow> table;  // by env, then the baseline, then projection and k
-  std::vector<EnvKMin> k_min;    // one per env, in env order
+  std::vector<EnvKMin> k_min;    // one per env and setting, in table order
   int finished_runs = 0;
   std::vector<std::string> unfinished;  // run directories not (yet) finished
 };

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "rl/core/run_layout.hpp"
@@ -28,6 +29,125 @@ namespace orthorl::rl {
 
 namespace fs = std::filesystem;
 
+GridAxis parse_grid_axis(const std::string& text) {
+  const size_t eq = text.find('=');
+  GridAxis axis;
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw InputError("sweep: --grid '" + text +
+                     "' is not accepted; accepted: key=v1,v2,... "
+                     "(e.g. --grid lr=1e-4,2.5e-4)");
+  axis.key = text.substr(0, eq);
+  std::stringstream values(text.substr(eq + 1));
+  for (std::string v; std::getline(values, v, ',');) {
+    if (v.empty() || v.find('/') != std::string::npos)
+      throw InputError("sweep: --grid " + axis.key + " has the value '" + v +
+                       "'; accepted: "
+                       "non-empty values without '/', separated by commas");
+    if (std::find(axis.values.begin(), axis.values.end(), v) != axis.values.end())
+      throw InputError("sweep: --grid " + axis.key + " lists '" + v + "' twice");
+    axis.values.push_back(v);
+  }
+  return axis;
+}
+
+namespace {
+
+// The keys a sweep sets itself, and the option that sweeps each.
+const std::map<std::string, std::string>& own_keys() {
+  static const std::map<std::string, std::string> keys = {{"k", "--k"},
+                                                          {"projection", "--projection"},
+                                                          {"projection_init", "--init"},
+                                                          {"seed", "--seeds"},
+                                                          {"total_timesteps", "--steps"},
+                                                          {"env", "--preset a,b or --set env=..."}};
+  return keys;
+}
+
+// Every combination of the grid's values, in order (the last axis fastest): each as its
+// setting ("key=value[+key=value...]") and its overrides. One empty setting without a grid.
+std::vector<std::pair<std::string, std::vector<std::string>>> grid_settings(const SweepSpec& spec) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> out = {{"", {}}};
+  for (const GridAxis& axis : spec.grid) {
+    if (const auto it = own_keys().find(axis.key); it != own_keys().end())
+      throw InputError("sweep: --grid " + axis.key + " is not accepted: the sweep sets " +
+                       axis.key + " itself; use " + it->second);
+    for (const std::string& o : spec.overrides)
+      if (o.rfind(axis.key + "=", 0) == 0)
+        throw InputError("sweep: " + axis.key + " is both in --grid and in --set " + o +
+                         "; give it once");
+    for (const GridAxis& other : spec.grid)
+      if (&other != &axis && other.key == axis.key)
+        throw InputError("sweep: --grid " + axis.key + " is given twice; give one list");
+    std::vector<std::pair<std::string, std::vector<std::string>>> grown;
+    for (const auto& [setting, overrides] : out)
+      for (const std::string& v : axis.values) {
+        const std::string kv = axis.key + "=" + v;
+        std::vector<std::string> o = overrides;
+        o.push_back(kv);
+        grown.push_back({setting.empty() ? kv : setting + "+" + kv, o});
+      }
+    out = std::move(grown);
+  }
+  return out;
+}
+
+// One --k entry: 0 for the baseline ("none"), else an integer >= 1.
+int parse_k(const std::string& ks) {
+  if (ks == "none") return 0;
+  size_t used = 0;
+  int k = 0;
+  try {
+    k = std::stoi(ks, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != ks.size() || k < 1)
+    throw InputError("sweep: k '" + ks + "' is not accepted; accepted: none or an integer >= 1");
+  return k;
+}
+
+// Resolves and validates one cell (its preset, setting, projection and k set), then appends a
+// run per seed.
+void plan_cell(const SweepSpec& spec, SweepRun r, const std::vector<std::string>& setting,
+               std::vector<SweepRun>& runs) {
+  r.variant = variant_name(r.projection, r.k, r.setting);
+  std::vector<std::string> sets = spec.overrides;
+  sets.insert(sets.end(), setting.begin(), setting.end());
+  ConfigRequest request{
+      r.preset, "", {"projection=" + r.projection, "projection_init=" + spec.projection_init}};
+  if (r.projection != "none") request.overrides.push_back("k=" + std::to_string(r.k));
+  if (spec.steps > 0) request.overrides.push_back("total_timesteps=" + std::to_string(spec.steps));
+  request.overrides.insert(request.overrides.end(), sets.begin(), sets.end());
+  ResolvedConfig cell;
+  try {
+    cell = resolve_config(request);
+  } catch (const InputError& e) {
+    throw InputError("sweep: the cell " + r.env + "/" + r.variant +
+                     " is not a valid run: " + e.what());
+  }
+  r.env = cell.config.at("env").get<std::string>();  // --set env=... included
+  // A cell that can never learn: refused under --strict, else warned about once.
+  for (const std::string& w : find_agent(cell.agent).warnings(cell.config)) {
+    const std::string what = "the cell " + r.env + "/" + r.variant + ": " + w;
+    if (spec.strict) throw InputError("sweep --strict: " + what);
+    r.warnings.push_back(what);
+  }
+  for (int seed = 0; seed < spec.seeds; ++seed) {
+    SweepRun s = r;
+    s.seed = seed;
+    s.dir = run_dir(spec.out, s.env, s.variant, seed);
+    s.argv = {"train",  "--preset",           s.preset, "--projection",       s.projection,
+              "--init", spec.projection_init, "--seed", std::to_string(seed), "--out",
+              s.dir};
+    if (s.projection != "none") s.argv.insert(s.argv.end(), {"--k", std::to_string(s.k)});
+    if (spec.steps > 0) s.argv.insert(s.argv.end(), {"--steps", std::to_string(spec.steps)});
+    for (const auto& o : sets) s.argv.insert(s.argv.end(), {"--set", o});
+    runs.push_back(s);
+  }
+}
+
+}  // namespace
+
 std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
   if (spec.presets.empty()) throw InputError("sweep: no preset given");
   if (spec.ks.empty()) throw InputError("sweep: no k given (e.g. --k none,1,2)");
@@ -37,73 +157,30 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
     throw InputError("sweep: --seeds must be >= 1, got " + std::to_string(spec.seeds));
   if (spec.steps < 0)
     throw InputError("sweep: --steps must be >= 1, got " + std::to_string(spec.steps));
+  for (const std::string& projection : spec.projections)
+    if (projection == "none")
+      throw InputError(
+          "sweep: --projection none is not a bottlenecked mode (the baseline is "
+          "--k none); accepted: fixed, trainable, gaussian");
+  const auto settings = grid_settings(spec);
   std::vector<SweepRun> runs;
   for (const std::string& preset : spec.presets) {
-    const Preset& base = find_preset(preset);
-    for (const std::string& ks : spec.ks) {
-      // One cell per k and projection mode; the baseline is one cell whatever the modes.
-      std::vector<SweepRun> cells;
-      SweepRun cell_of_k;
-      cell_of_k.preset = preset;
-      cell_of_k.env = base.config.at("env").get<std::string>();
-      if (ks == "none") {
-        cell_of_k.projection = "none";
-        cells.push_back(cell_of_k);
-      } else {
-        size_t used = 0;
-        int k = 0;
-        try {
-          k = std::stoi(ks, &used);
-        } catch (const std::exception&) {
-          used = 0;
+    SweepRun cell;
+    cell.preset = preset;
+    cell.env = find_preset(preset).config.at("env").get<std::string>();
+    for (const auto& [setting, setting_overrides] : settings) {
+      cell.setting = setting;
+      for (const std::string& ks : spec.ks) {
+        // One cell per k and projection mode; the baseline is one cell whatever the modes.
+        cell.k = parse_k(ks);
+        if (cell.k == 0) {
+          cell.projection = "none";
+          plan_cell(spec, cell, setting_overrides, runs);
+          continue;
         }
-        if (used != ks.size() || k < 1)
-          throw InputError("sweep: k '" + ks + "' is not accepted; accepted: none or an "
-                           "integer >= 1");
-        cell_of_k.k = k;
         for (const std::string& projection : spec.projections) {
-          if (projection == "none")
-            throw InputError("sweep: --projection none is not a bottlenecked mode (the baseline "
-                             "is --k none); accepted: fixed, trainable, gaussian");
-          cell_of_k.projection = projection;
-          cells.push_back(cell_of_k);
-        }
-      }
-      for (SweepRun& r : cells) {
-        r.variant = variant_name(r.projection, r.k);
-        // The cell's config, resolved and validated now, before any run starts.
-        ConfigRequest request{preset, "", {"projection=" + r.projection,
-                                           "projection_init=" + spec.projection_init}};
-        if (r.projection != "none") request.overrides.push_back("k=" + std::to_string(r.k));
-        if (spec.steps > 0)
-          request.overrides.push_back("total_timesteps=" + std::to_string(spec.steps));
-        request.overrides.insert(request.overrides.end(), spec.overrides.begin(),
-                                 spec.overrides.end());
-        ResolvedConfig cell;
-        try {
-          cell = resolve_config(request);
-        } catch (const InputError& e) {
-          throw InputError("sweep: the cell " + r.env + "/" + r.variant + " is not a valid run: " +
-                           e.what());
-        }
-        r.env = cell.config.at("env").get<std::string>();  // --set env=... included
-        // A cell that can never learn: refused under --strict, else warned about once.
-        for (const std::string& w : find_agent(cell.agent).warnings(cell.config)) {
-          const std::string what = "the cell " + r.env + "/" + r.variant + ": " + w;
-          if (spec.strict) throw InputError("sweep --strict: " + what);
-          r.warnings.push_back(what);
-        }
-        for (int seed = 0; seed < spec.seeds; ++seed) {
-          SweepRun s = r;
-          s.seed = seed;
-          s.dir = run_dir(spec.out, s.env, s.variant, seed);
-          s.argv = {"train", "--preset", preset, "--projection", s.projection, "--init",
-                    spec.projection_init, "--seed", std::to_string(seed), "--out", s.dir};
-          if (s.projection != "none") s.argv.insert(s.argv.end(), {"--k", std::to_string(s.k)});
-          if (spec.steps > 0)
-            s.argv.insert(s.argv.end(), {"--steps", std::to_string(spec.steps)});
-          for (const auto& o : spec.overrides) s.argv.insert(s.argv.end(), {"--set", o});
-          runs.push_back(s);
+          cell.projection = projection;
+          plan_cell(spec, cell, setting_overrides, runs);
         }
       }
     }
@@ -124,11 +201,20 @@ nlohmann::json spec_json(const SweepSpec& s) {
     const std::string& a = find_preset(p).agent;
     if (agents.find(a) == std::string::npos) agents += (agents.empty() ? "" : ",") + a;
   }
-  return {{"algorithm", agents},         {"presets", s.presets},
-          {"ks", s.ks},                  {"seeds", s.seeds},
-          {"projection", projections_json(s.projections)},
-          {"projection_init", s.projection_init},
-          {"overrides", s.overrides},    {"steps", s.steps}};
+  nlohmann::json out = {{"algorithm", agents},
+                        {"presets", s.presets},
+                        {"ks", s.ks},
+                        {"seeds", s.seeds},
+                        {"projection", projections_json(s.projections)},
+                        {"projection_init", s.projection_init},
+                        {"overrides", s.overrides},
+                        {"steps", s.steps}};
+  // Only a sweep with a grid records one, so that a grid-less sweep.json stays as it was.
+  if (!s.grid.empty()) {
+    out["grid"] = nlohmann::json::array();
+    for (const GridAxis& a : s.grid) out["grid"].push_back({{"key", a.key}, {"values", a.values}});
+  }
+  return out;
 }
 
 bool finished(const SweepRun& r) { return fs::exists(r.dir + "/summary.json"); }
@@ -203,7 +289,8 @@ void claim_sweep_dir(const SweepSpec& spec) {
     if (theirs == mine) return;
     if (!grows(theirs, mine))
       throw InputError("sweep: " + spec.out + " holds a sweep with a different grid or config (" +
-                       theirs.dump() + "); a sweep may only grow, by more seeds or more k with "
+                       theirs.dump() +
+                       "); a sweep may only grow, by more seeds or more k with "
                        "the rest unchanged; refusing to mix runs: use another --out");
   }
   fs::create_directories(spec.out);
@@ -217,8 +304,8 @@ std::string sweep_progress_text(const SweepSpec& spec, const SweepReport& rep, s
                                 double seconds, const std::string& event) {
   const int done = rep.skipped + rep.finished;
   const int left = rep.total - done - int(rep.failed.size() + rep.elsewhere.size());
-  std::string s = "sweep " + spec.out + ": " + std::to_string(done) + "/" +
-                  std::to_string(rep.total) + " done";
+  std::string s =
+      "sweep " + spec.out + ": " + std::to_string(done) + "/" + std::to_string(rep.total) + " done";
   if (rep.skipped > 0) s += " (" + std::to_string(rep.skipped) + " already)";
   s += ", " + std::to_string(running) + " running";
   if (!rep.failed.empty()) s += ", " + std::to_string(rep.failed.size()) + " failed";
@@ -319,12 +406,18 @@ std::string emit_slurm(const SweepSpec& spec, const std::string& exe) {
       "#!/bin/bash\n"
       "# One array task per run directory; each task resumes its run if a checkpoint exists.\n"
       "#SBATCH --job-name=orthorl-sweep\n"
-      "#SBATCH --array=0-" + std::to_string(runs.size() - 1) + "\n"
+      "#SBATCH --array=0-" +
+      std::to_string(runs.size() - 1) +
+      "\n"
       "#SBATCH --cpus-per-task=1\n"
       "#SBATCH --signal=B:USR1@120\n"
-      "#SBATCH --output=" + spec.out + "/slurm-%A_%a.out\n"
+      "#SBATCH --output=" +
+      spec.out +
+      "/slurm-%A_%a.out\n"
       "export OMP_NUM_THREADS=1\n"
-      "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + spec.out + "/tasks.txt)\n"
+      "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+      spec.out +
+      "/tasks.txt)\n"
       "dir=$(echo \"$line\" | sed -E \"s/.*'--out' '([^']*)'.*/\\1/\")\n"
       "[ -f \"$dir/summary.json\" ] && exit 0\n"
       "resume=\"\"; [ -f \"$dir/checkpoint/state.ckpt\" ] && resume=--resume\n"

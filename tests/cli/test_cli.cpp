@@ -274,3 +274,40 @@ TEST_CASE("a sweep whose grid cannot run is refused before any run starts") {
   CHECK(read_file(log).find("accepted: none, fixed, trainable, gaussian") != std::string::npos);
   CHECK(!fs::exists(out + "/CartPole-v1"));
 }
+
+TEST_CASE("a sweep with --grid runs each setting, and the report gives each its own k_min") {
+  const std::string out = tmpdir("sweep_grid");
+  const std::vector<std::string> sweep = {
+      "sweep", "--preset", "cartpole-dqn", "--k", "none,2", "--seeds", "1", "--grid",
+      "lr=1e-4,5e-4", "--steps", "2000", "--set", "learning_starts=500", "--set", "num_evals=2",
+      "--set", "test_envs=4", "--jobs", "2", "--quiet", "--out", out};
+  REQUIRE(run(sweep) == 0);
+  for (const char* v : {"none+lr=1e-4", "fixed-k2+lr=1e-4", "none+lr=5e-4", "fixed-k2+lr=5e-4"})
+    CHECK(fs::exists(out + "/CartPole-v1/" + v + "/seed0/summary.json"));
+  // Each run trained with its value, as its config.json records.
+  const auto config = nlohmann::json::parse(
+      read_file(out + "/CartPole-v1/fixed-k2+lr=5e-4/seed0/config.json"));
+  CHECK(config.dump().find("\"lr\":0.0005") != std::string::npos);
+  CHECK(nlohmann::json::parse(read_file(out + "/sweep.json"))["grid"][0]["key"] == "lr");
+  // Another grid on the same directory is refused.
+  auto other = sweep;
+  other[8] = "lr=1e-3";
+  CHECK(run(other) == 2);
+  const std::string log = out + ".log";
+  REQUIRE(run({"report", out, "--no-plots", "--resamples", "100"}, log) == 0);
+  const nlohmann::json report = nlohmann::json::parse(read_file(out + "/report.json"));
+  std::vector<std::string> settings;
+  for (const auto& row : report["table"]) settings.push_back(row["setting"].get<std::string>());
+  CHECK(settings == std::vector<std::string>{"lr=1e-4", "lr=1e-4", "lr=5e-4", "lr=5e-4"});
+  CHECK(report["k_min"].contains("CartPole-v1+lr=1e-4"));
+  CHECK(report["k_min"].contains("CartPole-v1+lr=5e-4"));
+  CHECK(read_file(log).find("k_min CartPole-v1+lr=5e-4") != std::string::npos);
+  // A key the sweep sets itself is refused before any run starts.
+  const std::string bad = tmpdir("sweep_grid_bad");
+  auto own = sweep;
+  own[8] = "seed=1,2";
+  own.back() = bad;
+  CHECK(run(own, log) == 2);
+  CHECK(read_file(log).find("--grid seed is not accepted") != std::string::npos);
+  CHECK(!fs::exists(bad + "/CartPole-v1"));
+}

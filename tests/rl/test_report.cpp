@@ -88,10 +88,12 @@ void write_run(const std::string& sweep, const std::string& env, const std::stri
   // Seed 0 has no rank at the first evaluation: that point of the rank curve is left out.
   if (seed == 0) ranks[0] = "nan";
   write_text(dir + "/metrics.csv", metrics_csv(steps, returns, ranks));
-  json summary = {{"env", env},   {"variant", variant}, {"status", status},
+  // A run names its variant without the sweep's --grid setting.
+  const std::string base = variant.substr(0, variant.find('+'));
+  json summary = {{"env", env},   {"variant", base}, {"status", status},
                   {"seed", seed}, {"env_steps", 3000},  {"final_eval_return", final_return}};
   // The baseline's summaries record its width, k = D, as run_summary() writes it.
-  if (variant == "none") summary["k"] = 128;
+  if (base == "none") summary["k"] = 128;
   write_text(dir + "/summary.json", summary.dump(2) + "\n");
 }
 
@@ -297,4 +299,46 @@ TEST_CASE("a sweep at the paper's protocol has no caveat and a k_min at full con
   const std::string note = few_seeds_note(3);
   CHECK(note.find("3 seeds per k; the README's headline k_min comes from 10") != std::string::npos);
   CHECK(note.find("the 95% CI is the min-max") != std::string::npos);
+}
+
+TEST_CASE("a sweep with a --grid setting reports each setting apart, with its own k_min") {
+  TempDir dir("grid");
+  write_text(dir.str() + "/sweep.json", "{}\n");
+  // At lr=1e-4 k = 2 recovers; at lr=1e-3 only k = 4 does.
+  const std::map<std::string, std::vector<double>> scores = {
+      {"none+lr=1e-4", {500, 495, 498, 490}}, {"fixed-k2+lr=1e-4", {497, 499, 490, 500}},
+      {"fixed-k4+lr=1e-4", {499, 500, 496, 498}}, {"none+lr=1e-3", {400, 410, 405, 395}},
+      {"fixed-k2+lr=1e-3", {100, 120, 90, 110}},  {"fixed-k4+lr=1e-3", {401, 409, 404, 398}}};
+  for (const auto& [variant, s] : scores)
+    for (int seed = 0; seed < int(s.size()); ++seed)
+      write_run(dir.str(), "CartPole-v1", variant, seed, s[seed]);
+  const Report r = write_report(dir.str(), fast_options());
+  REQUIRE(r.table.size() == 6);
+  // Settings in byte order, each with its baseline first.
+  CHECK(r.table[0].variant == "none+lr=1e-3");
+  CHECK(r.table[0].setting == "lr=1e-3");
+  CHECK(r.table[0].projection == "none");
+  CHECK(r.table[1].variant == "fixed-k2+lr=1e-3");
+  CHECK(r.table[1].k == 2);
+  CHECK(r.table[3].setting == "lr=1e-4");
+  REQUIRE(r.k_min.size() == 2);
+  CHECK(r.k_min[0].setting == "lr=1e-3");
+  CHECK(r.k_min[0].k_min == 4);
+  CHECK(r.k_min[1].setting == "lr=1e-4");
+  CHECK(r.k_min[1].k_min == 2);
+  const std::string text = format_report(r);
+  CHECK(text.find("setting") != std::string::npos);
+  CHECK(text.find("k_min CartPole-v1+lr=1e-3: 4") != std::string::npos);
+  CHECK(format_report_markdown(r).find("| CartPole-v1 | lr=1e-4 | fixed | 2 |") !=
+        std::string::npos);
+  const json j = json::parse(read_file(dir.str() + "/report.json"));
+  CHECK(j["k_min"]["CartPole-v1+lr=1e-4"]["k_min"] == 2);
+  CHECK(j["k_min"]["CartPole-v1+lr=1e-4"]["setting"] == "lr=1e-4");
+  CHECK(j["table"][0]["setting"] == "lr=1e-3");
+  CHECK(j["curves"][5]["setting"] == "lr=1e-4");
+  // A grid-less sweep's table has no setting column.
+  TempDir plain("grid_plain");
+  write_sweep(plain.str());
+  CHECK(format_report(write_report(plain.str(), fast_options())).find("setting") ==
+        std::string::npos);
 }

@@ -44,3 +44,56 @@ TEST_CASE("a sweep takes several projection modes, the baseline once") {
   CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("accepted: none, fixed, trainable"),
                        orthorl::InputError);
 }
+
+TEST_CASE("a sweep's --grid runs every combination of its values, each setting in its variant") {
+  SweepSpec spec;
+  spec.presets = {"cartpole-dqn"};
+  spec.ks = {"none", "2"};
+  spec.seeds = 1;
+  spec.out = "sweep";
+  spec.grid = {parse_grid_axis("lr=1e-4,2.5e-4"), parse_grid_axis("gamma=0.9,0.99")};
+  std::vector<std::string> variants;
+  const std::vector<SweepRun> runs = plan_sweep(spec);
+  for (const SweepRun& r : runs) variants.push_back(r.variant);
+  CHECK(variants == std::vector<std::string>{
+                        "none+lr=1e-4+gamma=0.9", "fixed-k2+lr=1e-4+gamma=0.9",
+                        "none+lr=1e-4+gamma=0.99", "fixed-k2+lr=1e-4+gamma=0.99",
+                        "none+lr=2.5e-4+gamma=0.9", "fixed-k2+lr=2.5e-4+gamma=0.9",
+                        "none+lr=2.5e-4+gamma=0.99", "fixed-k2+lr=2.5e-4+gamma=0.99"});
+  CHECK(runs[1].setting == "lr=1e-4+gamma=0.9");
+  CHECK(runs[1].dir == "sweep/CartPole-v1/fixed-k2+lr=1e-4+gamma=0.9/seed0");
+  // Its command sets each value.
+  const auto& argv = runs[7].argv;
+  const auto set = [&](const std::string& kv) {
+    for (size_t i = 0; i + 1 < argv.size(); ++i)
+      if (argv[i] == "--set" && argv[i + 1] == kv) return true;
+    return false;
+  };
+  CHECK(set("lr=2.5e-4"));
+  CHECK(set("gamma=0.99"));
+}
+
+TEST_CASE("a --grid that cannot run is refused, naming what is accepted") {
+  using orthorl::InputError;
+  CHECK_THROWS_WITH_AS(parse_grid_axis("lr"), doctest::Contains("accepted: key=v1,v2"),
+                       InputError);
+  CHECK_THROWS_WITH_AS(parse_grid_axis("lr=1e-4,,2e-4"), doctest::Contains("non-empty"),
+                       InputError);
+  CHECK_THROWS_WITH_AS(parse_grid_axis("lr=1e-4,1e-4"), doctest::Contains("twice"), InputError);
+  SweepSpec spec;
+  spec.presets = {"cartpole-dqn"};
+  spec.ks = {"2"};
+  spec.seeds = 1;
+  spec.out = "sweep";
+  spec.grid = {parse_grid_axis("k=1,2")};
+  CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("use --k"), InputError);
+  spec.grid = {parse_grid_axis("lr=1e-4,2e-4")};
+  spec.overrides = {"lr=1e-3"};
+  CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("both in --grid and in --set"),
+                       InputError);
+  spec.overrides = {};
+  spec.grid = {parse_grid_axis("learning_rat=1e-4,2e-4")};
+  CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("learning_rat"), InputError);
+  spec.grid = {parse_grid_axis("lr=fast")};
+  CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("fast"), InputError);
+}
