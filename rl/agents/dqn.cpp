@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "autograd/ops.hpp"
+#include "rl/core/actions.hpp"
 
 namespace orthorl::rl {
 
@@ -31,16 +32,6 @@ void store_step(ReplayBuffer& buffer, std::span<const float> obs_before,
 }
 
 namespace {
-
-// Row-wise argmax of (rows, A).
-void greedy(const Tensor& q, std::vector<int>& out) {
-  const int rows = q.rows(), a = q.cols();
-  out.resize(rows);
-  for (int i = 0; i < rows; ++i) {
-    const float* r = q.data() + int64_t(i) * a;
-    out[i] = int(std::max_element(r, r + a) - r);
-  }
-}
 
 int discrete_actions(const envs::VectorEnv& envs, const std::string& id) {
   if (envs.action_space().kind != envs::Space::Kind::kDiscrete)
@@ -105,7 +96,7 @@ void DqnAgent::act_and_store() {
     std::copy(obs.begin(), obs.end(), obs_tensor_.data());
     act_tape_.clear();
     const auto f = online_.features(act_tape_, act_tape_.leaf(obs_tensor_));
-    greedy(act_tape_.value(online_.head(act_tape_, 0, f.h)), greedy_);
+    argmax_rows(act_tape_.value(online_.head(act_tape_, 0, f.h)), greedy_);
     for (int i = 0; i < n; ++i)
       if (actions_[i] < 0) actions_[i] = greedy_[i];
   }
@@ -113,11 +104,7 @@ void DqnAgent::act_and_store() {
   env_steps_ += n;
   // Store (s, a, r, s', terminated); s' is the step's own observation, final if it ended.
   store_step(buffer_, obs_prev_, actions_, envs_);
-  for (int i = 0; i < n; ++i)
-    if (envs_.done(i)) {
-      train_return_sum_ += envs_.episode_return()[i];
-      ++train_episodes_;
-    }
+  train_episodes_.add_ended(envs_);
 }
 
 void DqnAgent::learn() {
@@ -159,25 +146,24 @@ double DqnAgent::update(const ReplayBuffer::Batch& batch) {
 void DqnAgent::evaluation_policy(const Tensor& obs, PolicyStep& out) {
   eval_tape_.clear();
   const auto f = online_.features(eval_tape_, eval_tape_.leaf(obs));
-  greedy(eval_tape_.value(online_.head(eval_tape_, 0, f.h)), out.actions);
+  argmax_rows(eval_tape_.value(online_.head(eval_tape_, 0, f.h)), out.actions);
   out.z = &eval_tape_.value(f.z);
   out.h = &eval_tape_.value(f.h);
 }
 
 void DqnAgent::log(MetricsRow& row) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  row.set("train_return_mean", train_episodes_ ? train_return_sum_ / double(train_episodes_) : kNaN);
-  row.set("train_episodes", double(train_episodes_));
+  train_episodes_.log(row);
   row.set("td_loss", updates_ ? loss_sum_ / double(updates_) : kNaN);
   row.set("q_mean", updates_ ? q_sum_ / double(updates_) : kNaN);
   row.set("epsilon", epsilon_(env_steps_));
-  train_return_sum_ = loss_sum_ = q_sum_ = 0;
-  train_episodes_ = updates_ = 0;
+  loss_sum_ = q_sum_ = 0;
+  updates_ = 0;
 }
 
 void DqnAgent::archive(Archive& ar) {
-  ar("env_steps", env_steps_)("train_return_sum", train_return_sum_);
-  ar("train_episodes", train_episodes_)("loss_sum", loss_sum_)("q_sum", q_sum_);
+  ar("env_steps", env_steps_)("train_episodes", train_episodes_);
+  ar("loss_sum", loss_sum_)("q_sum", q_sum_);
   ar("updates", updates_);
   ar("online", online_)("target", target_)("adam", adam_)("buffer", buffer_)("rng", rng_);
   ar("envs", envs_);

@@ -29,6 +29,7 @@
 #include "rl/core/agent.hpp"
 #include "rl/core/network.hpp"
 #include "rl/core/run.hpp"
+#include "rl/core/train_episodes.hpp"
 
 namespace orthorl::rl {
 
@@ -75,8 +76,9 @@ class DqnAgent : public Agent {
 
   // Counters, and the accumulators of the current metrics row.
   int64_t env_steps_ = 0;
-  double train_return_sum_ = 0, loss_sum_ = 0, q_sum_ = 0;
-  int64_t train_episodes_ = 0, updates_ = 0;
+  TrainEpisodes train_episodes_;
+  double loss_sum_ = 0, q_sum_ = 0;
+  int64_t updates_ = 0;
 };
 
 // A DQN run: validates the config, prepares the run directory and trains (rl/core/run.hpp).

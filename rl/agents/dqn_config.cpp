@@ -20,12 +20,6 @@ void from_json(const nlohmann::json& j, TdLoss& l) {
   l = parse_td_loss(j.get<std::string>());
 }
 
-namespace {
-void require(bool ok, const std::string& what) {
-  if (!ok) throw InputError("config: " + what);
-}
-}  // namespace
-
 DqnSchedule schedule(const DqnExperiment& e) {
   const DqnConfig& c = e.algo;
   const double total = double(e.run.total_timesteps);
@@ -65,29 +59,34 @@ void validate(const DqnExperiment& e) {
   validate(e.network);
   require_discrete_actions(e.run, "DQN");
   const DqnConfig& c = e.algo;
-  require(c.gamma >= 0 && c.gamma <= 1, "gamma must be in [0, 1], got " + std::to_string(c.gamma));
-  require(c.lr > 0, "lr must be > 0, got " + std::to_string(c.lr));
-  require(c.buffer_size >= c.batch_size && c.batch_size >= 1,
-          "need 1 <= batch_size <= buffer_size, got batch_size " + std::to_string(c.batch_size) +
-              " and buffer_size " + std::to_string(c.buffer_size));
-  require(c.learning_starts_fraction >= 0 && c.learning_starts_fraction <= 1,
-          "learning_starts_fraction must be in [0, 1], got " +
-              std::to_string(c.learning_starts_fraction));
-  require(c.learning_starts >= -1,
-          "learning_starts must be >= 0 (env steps), or -1 to follow learning_starts_fraction; "
-          "got " + std::to_string(c.learning_starts));
-  require(c.training_interval >= 1 && c.target_update_interval >= 1,
-          "training_interval and target_update_interval must be >= 1");
-  require(c.tau > 0 && c.tau <= 1, "tau must be in (0, 1], got " + std::to_string(c.tau));
-  require(c.epsilon_start >= 0 && c.epsilon_start <= 1 && c.epsilon_final >= 0 &&
-              c.epsilon_final <= 1,
-          "epsilon_start and epsilon_final must be in [0, 1]");
-  require(c.epsilon_anneal_fraction > 0,
-          "epsilon_anneal_fraction must be > 0, got " + std::to_string(c.epsilon_anneal_fraction));
-  require(c.epsilon_anneal_time == -1 || c.epsilon_anneal_time >= 1,
-          "epsilon_anneal_time must be >= 1 (env steps), or -1 to follow "
-          "epsilon_anneal_fraction; got " + std::to_string(c.epsilon_anneal_time));
-  require(c.max_grad_norm >= 0, "max_grad_norm must be >= 0 (0 = off)");
+  require_config(c.gamma >= 0 && c.gamma <= 1,
+                 "gamma must be in [0, 1], got " + std::to_string(c.gamma));
+  require_config(c.lr > 0, "lr must be > 0, got " + std::to_string(c.lr));
+  require_config(c.buffer_size >= c.batch_size && c.batch_size >= 1,
+                 "need 1 <= batch_size <= buffer_size, got batch_size " +
+                     std::to_string(c.batch_size) + " and buffer_size " +
+                     std::to_string(c.buffer_size));
+  require_config(c.learning_starts_fraction >= 0 && c.learning_starts_fraction <= 1,
+                 "learning_starts_fraction must be in [0, 1], got " +
+                     std::to_string(c.learning_starts_fraction));
+  require_config(
+      c.learning_starts >= -1,
+      "learning_starts must be >= 0 (env steps), or -1 to follow learning_starts_fraction; "
+      "got " +
+          std::to_string(c.learning_starts));
+  require_config(c.training_interval >= 1 && c.target_update_interval >= 1,
+                 "training_interval and target_update_interval must be >= 1");
+  require_config(c.tau > 0 && c.tau <= 1, "tau must be in (0, 1], got " + std::to_string(c.tau));
+  require_config(
+      c.epsilon_start >= 0 && c.epsilon_start <= 1 && c.epsilon_final >= 0 && c.epsilon_final <= 1,
+      "epsilon_start and epsilon_final must be in [0, 1]");
+  require_config(c.epsilon_anneal_fraction > 0, "epsilon_anneal_fraction must be > 0, got " +
+                                                    std::to_string(c.epsilon_anneal_fraction));
+  require_config(c.epsilon_anneal_time == -1 || c.epsilon_anneal_time >= 1,
+                 "epsilon_anneal_time must be >= 1 (env steps), or -1 to follow "
+                 "epsilon_anneal_fraction; got " +
+                     std::to_string(c.epsilon_anneal_time));
+  require_config(c.max_grad_norm >= 0, "max_grad_norm must be >= 0 (0 = off)");
 }
 
 }  // namespace orthorl::rl

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "autograd/ops.hpp"
+#include "rl/core/actions.hpp"
 #include "rl/agents/returns.hpp"
 
 namespace orthorl::rl {
@@ -55,16 +56,6 @@ int discrete_actions(const envs::VectorEnv& envs, const std::string& id) {
     throw InputError("ppo: env " + id + " has " + envs.action_space().str() +
                      " actions; this PPO needs a discrete action space");
   return envs.action_space().n;
-}
-
-// Row-wise argmax of (rows, A).
-void argmax_rows(const Tensor& x, std::vector<int>& out) {
-  const int rows = x.rows(), a = x.cols();
-  out.resize(rows);
-  for (int i = 0; i < rows; ++i) {
-    const float* r = x.data() + int64_t(i) * a;
-    out[i] = int(std::max_element(r, r + a) - r);
-  }
 }
 
 // Rows `rows` of src (R, O) into dst (rows.size(), O).
@@ -167,11 +158,8 @@ void PpoAgent::rollout() {
       terminated_[at] = envs_.terminated()[i];
       truncated_[at] = envs_.truncated()[i];
       if (truncated_[at] && !terminated_[at]) truncated_rows_.push_back(i);
-      if (envs_.done(i)) {
-        train_return_sum_ += envs_.episode_return()[i];
-        ++train_episodes_;
-      }
     }
+    train_episodes_.add_ended(envs_);
     if (!truncated_rows_.empty()) {
       copy_rows(envs_.final_obs(), o, truncated_rows_, truncated_obs_);
       act_tape_.clear();
@@ -264,21 +252,20 @@ void PpoAgent::evaluation_policy(const Tensor& obs, PolicyStep& out) {
 void PpoAgent::log(MetricsRow& row) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   auto per_update = [&](double sum) { return updates_ ? sum / double(updates_) : kNaN; };
-  row.set("train_return_mean", train_episodes_ ? train_return_sum_ / double(train_episodes_) : kNaN);
-  row.set("train_episodes", double(train_episodes_));
+  train_episodes_.log(row);
   row.set("pg_loss", per_update(pg_sum_));
   row.set("value_loss", per_update(value_sum_));
   row.set("entropy", per_update(entropy_sum_));
   row.set("approx_kl", per_update(kl_sum_));
   row.set("clip_fraction", per_update(clip_sum_));
   row.set("lr", adam_.cfg.lr);
-  train_return_sum_ = pg_sum_ = value_sum_ = entropy_sum_ = kl_sum_ = clip_sum_ = 0;
-  train_episodes_ = updates_ = 0;
+  pg_sum_ = value_sum_ = entropy_sum_ = kl_sum_ = clip_sum_ = 0;
+  updates_ = 0;
 }
 
 void PpoAgent::archive(Archive& ar) {
-  ar("env_steps", env_steps_)("iteration", iteration_)("train_return_sum", train_return_sum_);
-  ar("train_episodes", train_episodes_)("pg_sum", pg_sum_)("value_sum", value_sum_);
+  ar("env_steps", env_steps_)("iteration", iteration_)("train_episodes", train_episodes_);
+  ar("pg_sum", pg_sum_)("value_sum", value_sum_);
   ar("entropy_sum", entropy_sum_)("kl_sum", kl_sum_)("clip_sum", clip_sum_)("updates", updates_);
   ar("net", net_)("adam", adam_)("rng", rng_)("envs", envs_);
 }

@@ -31,6 +31,7 @@
 #include "rl/core/agent.hpp"
 #include "rl/core/network.hpp"
 #include "rl/core/run.hpp"
+#include "rl/core/train_episodes.hpp"
 
 namespace orthorl::rl {
 
@@ -116,9 +117,9 @@ class PpoAgent : public Agent {
 
   // Counters, and the accumulators of the current metrics row.
   int64_t env_steps_ = 0, iteration_ = 0;
-  double train_return_sum_ = 0, pg_sum_ = 0, value_sum_ = 0, entropy_sum_ = 0, kl_sum_ = 0,
-         clip_sum_ = 0;
-  int64_t train_episodes_ = 0, updates_ = 0;
+  TrainEpisodes train_episodes_;
+  double pg_sum_ = 0, value_sum_ = 0, entropy_sum_ = 0, kl_sum_ = 0, clip_sum_ = 0;
+  int64_t updates_ = 0;
 };
 
 // A PPO run: validates the config, prepares the run directory and trains (rl/core/run.hpp).

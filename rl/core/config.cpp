@@ -50,11 +50,9 @@ std::vector<std::string> RunConfig::env_option_list() const {
   return kv;
 }
 
-namespace {
-void require(bool ok, const std::string& what) {
+void require_config(bool ok, const std::string& what) {
   if (!ok) throw InputError("config: " + what);
 }
-}  // namespace
 
 void require_discrete_actions(const RunConfig& c, const std::string& agent) {
   const envs::Space actions =
@@ -67,36 +65,39 @@ void require_discrete_actions(const RunConfig& c, const std::string& agent) {
 void validate(const RunConfig& c) {
   const auto options = c.env_option_list();
   envs::make(c.env, envs::EnvOptions::parse(options));  // throws naming the id or the option
-  require(c.total_timesteps >= 1,
-          "total_timesteps must be >= 1, got " + std::to_string(c.total_timesteps));
-  require(c.num_envs >= 1, "num_envs must be >= 1, got " + std::to_string(c.num_envs));
-  require(c.test_envs >= 1 && c.num_evals >= 1, "test_envs and num_evals must be >= 1");
-  require(c.test_epsilon >= 0 && c.test_epsilon <= 1, "test_epsilon must be in [0, 1]");
-  require(c.checkpoint_every_evals >= 1, "checkpoint_every_evals must be >= 1");
-  require(c.threads >= 1, "threads must be >= 1, got " + std::to_string(c.threads));
+  require_config(c.total_timesteps >= 1,
+                 "total_timesteps must be >= 1, got " + std::to_string(c.total_timesteps));
+  require_config(c.num_envs >= 1, "num_envs must be >= 1, got " + std::to_string(c.num_envs));
+  require_config(c.test_envs >= 1 && c.num_evals >= 1, "test_envs and num_evals must be >= 1");
+  require_config(c.test_epsilon >= 0 && c.test_epsilon <= 1, "test_epsilon must be in [0, 1]");
+  require_config(c.checkpoint_every_evals >= 1, "checkpoint_every_evals must be >= 1");
+  require_config(c.threads >= 1, "threads must be >= 1, got " + std::to_string(c.threads));
 }
 
 void validate(const NetworkConfig& c) {
-  require(c.encoder_layers >= 1 && c.encoder_width >= 1,
-          "encoder_layers and encoder_width must be >= 1");
-  require(c.conv_filters >= 1 && c.conv_kernel >= 1, "conv_filters and conv_kernel must be >= 1");
-  require(c.head_hidden_layers >= 0 && c.head_width >= 1,
-          "head_hidden_layers must be >= 0 and head_width >= 1");
+  require_config(c.encoder_layers >= 1 && c.encoder_width >= 1,
+                 "encoder_layers and encoder_width must be >= 1");
+  require_config(c.conv_filters >= 1 && c.conv_kernel >= 1,
+                 "conv_filters and conv_kernel must be >= 1");
+  require_config(c.head_hidden_layers >= 0 && c.head_width >= 1,
+                 "head_hidden_layers must be >= 0 and head_width >= 1");
   const bool orthonormal = c.projection == nn::ProjectionMode::kFixed ||
                            c.projection == nn::ProjectionMode::kTrainable;
-  require(orthonormal || c.projection_init == nn::ProjectionInit::kQr,
-          "projection_init " + nn::to_string(c.projection_init) + " has no effect with projection " +
-              nn::to_string(c.projection) + " (only fixed and trainable draw an orthonormal B); "
-              "leave it at qr");
+  require_config(orthonormal || c.projection_init == nn::ProjectionInit::kQr,
+                 "projection_init " + nn::to_string(c.projection_init) +
+                     " has no effect with projection " + nn::to_string(c.projection) +
+                     " (only fixed and trainable draw an orthonormal B); "
+                     "leave it at qr");
   if (c.projection == nn::ProjectionMode::kNone) {
-    require(c.k == c.encoder_width,
-            "k = " + std::to_string(c.k) + " with projection none: the baseline has no "
-            "bottleneck, so k is the encoder width D = " + std::to_string(c.encoder_width) +
-            "; leave k unset or choose a projection");
+    require_config(c.k == c.encoder_width, "k = " + std::to_string(c.k) +
+                                               " with projection none: the baseline has no "
+                                               "bottleneck, so k is the encoder width D = " +
+                                               std::to_string(c.encoder_width) +
+                                               "; leave k unset or choose a projection");
   } else {
-    require(c.k >= 1 && c.k <= c.encoder_width,
-            "k = " + std::to_string(c.k) + " with D = encoder_width = " +
-                std::to_string(c.encoder_width) + "; accepted: 1 <= k <= D");
+    require_config(c.k >= 1 && c.k <= c.encoder_width,
+                   "k = " + std::to_string(c.k) + " with D = encoder_width = " +
+                       std::to_string(c.encoder_width) + "; accepted: 1 <= k <= D");
   }
 }
 

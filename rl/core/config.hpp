@@ -160,6 +160,9 @@ inline void from_json(const nlohmann::json& j, RunConfig& c) { keys_from_json(j,
 inline void to_json(nlohmann::json& j, const NetworkConfig& c) { keys_to_json(j, c); }
 inline void from_json(const nlohmann::json& j, NetworkConfig& c) { keys_from_json(j, c); }
 
+// A range check of an agent's validate(): InputError "config: <what>" unless ok, where what names
+// the key, its value and what is accepted.
+void require_config(bool ok, const std::string& what);
 // Range checks; throw InputError naming the key, its value and what is accepted.
 void validate(const RunConfig& c);
 // After validate(c): InputError unless c's env has a Discrete action space, naming the env, its

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -51,9 +52,9 @@ struct AgentEntry {
 const AgentEntry& find_agent(const std::string& name);  // InputError listing the names
 
 // An agent's table entry from its typed experiment config E (ExperimentConfig<Algo>, whose Algo
-// lists its keys in for_each_key) and three functions: train(E, seed, options) and
+// lists its keys in for_each_key) and two functions: train(E, seed, options) and
 // restore(E, seed, run_dir) as Run and restore_agent serve them (rl/core/run.hpp), beside
-// validate(E) and learning_warnings(E), found by argument-dependent lookup.
+// validate(E) and, if the agent has one, learning_warnings(E), found by argument-dependent lookup.
 template <typename E, TrainResult (*Train)(const E&, uint64_t, const TrainOptions&),
           SavedAgent (*Restore)(const E&, uint64_t, const std::string&)>
 AgentEntry agent_entry(const char* name) {
@@ -67,10 +68,36 @@ AgentEntry agent_entry(const char* name) {
             return Train(E::from_json(flat), seed, options);
           },
           E::key_docs,
-          [](const nlohmann::json& flat) { return learning_warnings(E::from_json(flat)); },
+          [](const nlohmann::json& flat) {
+            if constexpr (requires(const E& e) { learning_warnings(e); })
+              return learning_warnings(E::from_json(flat));
+            else
+              return std::vector<std::string>{};
+          },
           [](const nlohmann::json& flat, uint64_t seed, const std::string& run_dir) {
             return Restore(E::from_json(flat), seed, run_dir);
           }};
+}
+
+// train and restore for an agent class A, built as A(c, seed) after validate(c), whose run
+// records no schedule of its own (RunSpec::schedule empty), under the name A::kName.
+template <typename E, typename A>
+TrainResult train_agent(const E& c, uint64_t seed, const TrainOptions& options) {
+  validate(c);
+  A agent(c, seed);  // first: an env the agent refuses leaves the run directory alone
+  Run run(RunSpec{A::kName, c.to_json(), seed, c.run, c.network, {}}, options);
+  return run.train(agent);
+}
+template <typename E, typename A>
+SavedAgent restore_agent(const E& c, uint64_t seed, const std::string& run_dir) {
+  validate(c);
+  return restore_agent(RunSpec{A::kName, c.to_json(), seed, c.run, c.network, {}},
+                       std::make_unique<A>(c, seed), run_dir);
+}
+// The entry of such an agent class: agent_entry<Experiment, MyAgent>().
+template <typename E, typename A>
+AgentEntry agent_entry() {
+  return agent_entry<E, train_agent<E, A>, restore_agent<E, A>>(A::kName);
 }
 
 // Adds an agent defined outside this library, with its presets, to the two tables, so that
