@@ -109,6 +109,26 @@ TEST_CASE("example 02_bottleneck --dot writes the tape as Graphviz dot") {
   CHECK(dot.find("matmul") != std::string::npos);
 }
 
+TEST_CASE("docs/tutorial_tape.png shows the tape example 02 builds now") {
+  // The picture's source, committed beside it by tools/render_tape.sh, is the tape of today.
+  const std::string docs = std::string(ORTHORL_SOURCE_DIR) + "/docs/";
+  const std::string fresh = tmpdir("tape_now.dot");
+  REQUIRE(run(example("02_bottleneck"), "--dot " + fresh).status == 0);
+  INFO("rerun tools/render_tape.sh: docs/tutorial_tape.dot no longer is the tape of example 02");
+  CHECK(orthorl::read_file(fresh) == orthorl::read_file(docs + "tutorial_tape.dot"));
+  // The picture is that source rendered, where Graphviz is installed to render it again.
+  if (testing::run_program("/bin/sh", {"-c", "command -v dot"}).status != 0) {
+    MESSAGE("SKIPPED: the PNG check of docs/tutorial_tape.png needs Graphviz's dot "
+            "(apt-get install graphviz); the .dot check above ran");
+    return;
+  }
+  const std::string png = tmpdir("tape_now.png");
+  REQUIRE(testing::run_program("dot", {"-Tpng", "-Gdpi=80", docs + "tutorial_tape.dot", "-o", png})
+              .status == 0);
+  INFO("rerun tools/render_tape.sh: docs/tutorial_tape.png is not its .dot rendered");
+  CHECK(orthorl::read_file(png) == orthorl::read_file(docs + "tutorial_tape.png"));
+}
+
 TEST_CASE("example 03_trainability: A_t = C_t behind an orthonormal B, not behind a Gaussian B") {
   check_example("03_trainability",
                 {"orthonormal B: max_t |A_t - C_t|", "orthonormal B: max_t |theta_t - theta'_t|",
