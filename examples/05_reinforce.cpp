@@ -63,11 +63,9 @@ class Reinforce : public rl::Agent {
       : c_(c),
         envs_(c.run.num_envs, rl::env_factory(c.run), c.run.threads),
         o_(envs_.obs_size()),
-        init_rng_(seed, Rng::kStreamInit),
-        projection_rng_(seed, Rng::kStreamProjection),
         rng_(seed, Rng::kStreamAgent),
         net_(envs_.observation_space(), c.network,
-             {{"actor", envs_.action_space().n}, {"critic", 1}}, init_rng_, projection_rng_),
+             {{"actor", envs_.action_space().n}, {"critic", 1}}, seed),
         adam_(nn::parameters<float>(net_), nn::AdamConfig{c.algo.lr}),
         running_(envs_.num_envs()) {}
 
@@ -162,7 +160,7 @@ class Reinforce : public rl::Agent {
   const Experiment c_;
   envs::VectorEnv envs_;
   const int o_;
-  Rng init_rng_, projection_rng_, rng_;
+  Rng rng_;
   rl::BottleneckNet net_;
   nn::Adam adam_;
   std::vector<Episodes> running_;  // (N) each env's episode so far

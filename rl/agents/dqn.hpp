@@ -59,7 +59,7 @@ class DqnAgent : public Agent {
   const DqnExperiment c_;
   envs::VectorEnv envs_;
   const int obs_size_, num_actions_;
-  Rng init_rng_, projection_rng_, rng_;
+  Rng rng_;
   BottleneckNet online_, target_;
   std::vector<nn::Param*> online_params_, target_params_;
   nn::Adam adam_;

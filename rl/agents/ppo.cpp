@@ -74,12 +74,10 @@ PpoAgent::PpoAgent(const PpoExperiment& c, uint64_t seed)
       num_actions_(discrete_actions(envs_, c.run.env)),
       rows_(int64_t(c.run.num_envs) * c.algo.num_steps),
       iterations_((c.run.total_timesteps + rows_ - 1) / rows_),
-      init_rng_(seed, Rng::kStreamInit),
-      projection_rng_(seed, Rng::kStreamProjection),
       rng_(seed, Rng::kStreamAgent),
       net_(envs_.observation_space(), c.network,
            {{"actor", num_actions_, c.algo.actor_gain}, {"critic", 1, c.algo.critic_gain}},
-           init_rng_, projection_rng_, c.algo.encoder_gain),
+           seed, c.algo.encoder_gain),
       params_(nn::parameters<float>(net_)),
       adam_(params_, nn::AdamConfig{c.algo.lr, 0.9, 0.999, c.algo.adam_eps}) {
   const int n = c.run.num_envs;

@@ -98,7 +98,7 @@ class PpoAgent : public Agent {
   const int obs_size_, num_actions_;
   const int64_t rows_;         // T N, one rollout
   const int64_t iterations_;   // of the whole run, for the lr schedule
-  Rng init_rng_, projection_rng_, rng_;
+  Rng rng_;
   BottleneckNet net_;
   std::vector<nn::Param*> params_;
   nn::Adam adam_;

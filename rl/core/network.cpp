@@ -7,6 +7,13 @@
 namespace orthorl::rl {
 
 BottleneckNet::BottleneckNet(const envs::Space& observation_space, const NetworkConfig& c,
+                             const std::vector<HeadSpec>& head_specs, uint64_t seed,
+                             double encoder_gain) {
+  Rng init_rng(seed, Rng::kStreamInit), projection_rng(seed, Rng::kStreamProjection);
+  *this = BottleneckNet(observation_space, c, head_specs, init_rng, projection_rng, encoder_gain);
+}
+
+BottleneckNet::BottleneckNet(const envs::Space& observation_space, const NetworkConfig& c,
                              const std::vector<HeadSpec>& head_specs, Rng& init_rng,
                              Rng& projection_rng, double encoder_gain) {
   const int k = c.bottleneck_width();

@@ -52,6 +52,10 @@ struct BottleneckNet {
   BottleneckNet(const envs::Space& observation_space, const NetworkConfig& c,
                 const std::vector<HeadSpec>& heads, Rng& init_rng, Rng& projection_rng,
                 double encoder_gain = 1.0);
+  // The same from a run's seed: its parameter-init and projection streams
+  // (Rng::kStreamInit, Rng::kStreamProjection), as every agent builds its network.
+  BottleneckNet(const envs::Space& observation_space, const NetworkConfig& c,
+                const std::vector<HeadSpec>& heads, uint64_t seed, double encoder_gain = 1.0);
 
   struct Features {
     Var z, h;
