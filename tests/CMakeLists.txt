@@ -31,6 +31,12 @@ if(TARGET test_cli)
   target_compile_definitions(test_cli PRIVATE ORTHORL_BINARY="$<TARGET_FILE:orthorl>")
   add_dependencies(test_cli orthorl)
 endif()
+# The emitted Slurm array, through the binary and run as an array task by bash.
+orthorl_test_suite(cluster orthorl::tensor)
+if(TARGET test_cluster)
+  target_compile_definitions(test_cluster PRIVATE ORTHORL_BINARY="$<TARGET_FILE:orthorl>")
+  add_dependencies(test_cluster orthorl)
+endif()
 # The examples' tests run the example programs themselves and read docs/tutorial.md.
 orthorl_test_suite(examples orthorl::tensor nlohmann_json::nlohmann_json)
 if(TARGET test_examples)
@@ -41,4 +47,12 @@ if(TARGET test_examples)
     ORTHORL_BINARY="$<TARGET_FILE:orthorl>")
   add_dependencies(test_examples orthorl 01_tape 02_bottleneck 03_trainability 04_custom_op
     05_reinforce)
+endif()
+# The emitted Slurm array against a real Slurm started by the test itself (tests/cluster/
+# slurm_array.sh): skipped, with its reason, where slurm-wlm, munge or root are missing.
+if(TARGET orthorl)
+  add_test(NAME slurm_array
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_array.sh $<TARGET_FILE:orthorl>)
+  set_tests_properties(slurm_array PROPERTIES LABELS "slurm;cluster" SKIP_RETURN_CODE 77
+                       TIMEOUT 300)
 endif()

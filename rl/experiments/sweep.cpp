@@ -304,32 +304,73 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe,
   return rep;
 }
 
-std::string emit_slurm(const SweepSpec& spec, const std::string& exe) {
+namespace {
+
+// s in POSIX shell single quotes: 'it'\''s'.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// A path in an sbatch filename pattern, where % starts a pattern and %% is a literal %.
+std::string slurm_pattern_escape(const std::string& s) {
+  std::string e;
+  for (char c : s) e += c == '%' ? std::string("%%") : std::string(1, c);
+  return e;
+}
+
+}  // namespace
+
+std::string emit_slurm(const SweepSpec& given, const std::string& exe) {
+  // A task runs in whatever directory the job was submitted from: every path is absolute.
+  SweepSpec spec = given;
+  spec.out = fs::absolute(given.out).lexically_normal().string();
+  while (spec.out.size() > 1 && spec.out.back() == '/') spec.out.pop_back();
+  // The task script finds a run's directory after '--out' in its quoted command line.
+  if (spec.out.find_first_of("'\n\"") != std::string::npos)
+    throw InputError("sweep --emit-slurm: the sweep directory '" + spec.out + "' holds a quote or "
+                     "a newline; accepted: a path without ', \" or newlines");
   const auto runs = plan_sweep(spec);
   warn_cells(runs);
   claim_sweep_dir(spec);
   std::string tasks;
   for (const auto& r : runs) {
-    std::string line = exe;
-    for (const auto& a : r.argv) line += " '" + a + "'";
+    std::string line = shell_quote(exe);
+    for (const auto& a : r.argv) line += " " + shell_quote(a);
     tasks += line + "\n";
   }
-  atomic_write_file(spec.out + "/tasks.txt", tasks);
+  const std::string tasks_path = spec.out + "/tasks.txt";
+  atomic_write_file(tasks_path, tasks);
+  const std::string n = std::to_string(runs.size()), path = spec.out + "/sweep.sbatch";
   const std::string script =
       "#!/bin/bash\n"
-      "# One array task per run directory; each task resumes its run if a checkpoint exists.\n"
+      "# One array task per run directory: task i runs line i + 1 of tasks.txt. A finished run\n"
+      "# exits 0 at once, an interrupted one resumes from its checkpoint. USR1 (120 s before the\n"
+      "# time limit, or scancel --batch --signal=USR1) or TERM makes the run write a checkpoint\n"
+      "# and exit 3, so the task ends FAILED with exit code 3: scontrol requeue it, or submit\n"
+      "# this script again, and it continues. Options given to sbatch override these.\n"
       "#SBATCH --job-name=orthorl-sweep\n"
       "#SBATCH --array=0-" + std::to_string(runs.size() - 1) + "\n"
       "#SBATCH --cpus-per-task=1\n"
       "#SBATCH --signal=B:USR1@120\n"
-      "#SBATCH --output=" + spec.out + "/slurm-%A_%a.out\n"
+      "#SBATCH --requeue\n"
+      "#SBATCH --open-mode=append\n"
+      "#SBATCH --output=\"" + slurm_pattern_escape(spec.out) + "/slurm-%A_%a.out\"\n"
       "export OMP_NUM_THREADS=1\n"
-      "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + spec.out + "/tasks.txt)\n"
+      "script=" + shell_quote(path) + " tasks=" + shell_quote(tasks_path) + "\n"
+      "if [ -z \"${SLURM_ARRAY_TASK_ID:-}\" ]; then\n"
+      "  echo \"$script: not a Slurm array task (submit it with: sbatch '$script')\" >&2; exit 2\n"
+      "fi\n"
+      "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$tasks\")\n"
+      "if [ -z \"$line\" ]; then\n"
+      "  echo \"$script: array task $SLURM_ARRAY_TASK_ID has no line in $tasks; accepted: 0 to " +
+      std::to_string(runs.size() - 1) + " (" + n + " runs)\" >&2; exit 2\n"
+      "fi\n"
       "dir=$(echo \"$line\" | sed -E \"s/.*'--out' '([^']*)'.*/\\1/\")\n"
       "[ -f \"$dir/summary.json\" ] && exit 0\n"
       "resume=\"\"; [ -f \"$dir/checkpoint/state.ckpt\" ] && resume=--resume\n"
       "eval \"exec $line $resume\"\n";
-  const std::string path = spec.out + "/sweep.sbatch";
   atomic_write_file(path, script);
   return path;
 }
