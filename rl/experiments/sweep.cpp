@@ -133,6 +133,16 @@ nlohmann::json spec_json(const SweepSpec& s) {
 
 bool finished(const SweepRun& r) { return fs::exists(r.dir + "/summary.json"); }
 
+// Seed-major order: every (env, variant) cell gets seed 0 before any gets seed 1, so that a
+// sweep (or an array) stopped early still covers the whole grid.
+std::vector<const SweepRun*> seed_major(const std::vector<SweepRun>& runs) {
+  std::vector<const SweepRun*> order;
+  for (const auto& r : runs) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const SweepRun* a, const SweepRun* b) { return a->seed < b->seed; });
+  return order;
+}
+
 // The warnings of each cell, once (on its seed 0).
 void warn_cells(const std::vector<SweepRun>& runs) {
   for (const SweepRun& r : runs)
@@ -239,12 +249,7 @@ SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe,
   install_stop_handlers();
   SweepReport rep;
   rep.total = int(runs.size());
-  // Seed-major order: every (env, variant) cell gets seed 0 before any gets seed 1, so that a
-  // sweep stopped early still covers the whole grid.
-  std::vector<const SweepRun*> order;
-  for (const auto& r : runs) order.push_back(&r);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const SweepRun* a, const SweepRun* b) { return a->seed < b->seed; });
+  const std::vector<const SweepRun*> order = seed_major(runs);
   std::map<pid_t, const SweepRun*> running;
   size_t next = 0;
   Progress progress(progress_mode);
@@ -335,9 +340,9 @@ std::string emit_slurm(const SweepSpec& given, const std::string& exe) {
   warn_cells(runs);
   claim_sweep_dir(spec);
   std::string tasks;
-  for (const auto& r : runs) {
+  for (const SweepRun* r : seed_major(runs)) {
     std::string line = shell_quote(exe);
-    for (const auto& a : r.argv) line += " " + shell_quote(a);
+    for (const auto& a : r->argv) line += " " + shell_quote(a);
     tasks += line + "\n";
   }
   const std::string tasks_path = spec.out + "/tasks.txt";
@@ -345,7 +350,8 @@ std::string emit_slurm(const SweepSpec& given, const std::string& exe) {
   const std::string n = std::to_string(runs.size()), path = spec.out + "/sweep.sbatch";
   const std::string script =
       "#!/bin/bash\n"
-      "# One array task per run directory: task i runs line i + 1 of tasks.txt. A finished run\n"
+      "# One array task per run directory: task i runs line i + 1 of tasks.txt (seed-major, as a\n"
+      "# local sweep runs them, so that the first tasks to run cover the grid). A finished run\n"
       "# exits 0 at once, an interrupted one resumes from its checkpoint. USR1 (120 s before the\n"
       "# time limit, or scancel --batch --signal=USR1) or TERM makes the run write a checkpoint\n"
       "# and exit 3, so the task ends FAILED with exit code 3: scontrol requeue it, or submit\n"

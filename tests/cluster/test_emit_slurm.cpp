@@ -49,7 +49,10 @@ TEST_CASE("an emitted array names every path absolutely, whatever the directory 
   CHECK(script.find("tasks='" + abs + "/tasks.txt'") != std::string::npos);
   const auto tasks = orthorl::testing::lines(read_file(abs + "/tasks.txt"));
   REQUIRE(tasks.size() == 4);
+  // Seed-major, as a local sweep runs them.
   CHECK(tasks[0].find("'--out' '" + abs + "/CartPole-v1/none/seed0'") != std::string::npos);
+  CHECK(tasks[1].find("'--out' '" + abs + "/CartPole-v1/fixed-k2/seed0'") != std::string::npos);
+  CHECK(tasks[2].find("'--out' '" + abs + "/CartPole-v1/none/seed1'") != std::string::npos);
   CHECK(tasks[3].find("'--out' '" + abs + "/CartPole-v1/fixed-k2/seed1'") != std::string::npos);
 }
 
