@@ -34,16 +34,18 @@ sweep_args=(sweep --preset cartpole-dqn --k none,2 --seeds 2 --steps 20000
 tmp="$(mktemp -d /tmp/orthorl-slurm.XXXXXX)"
 chmod 755 "$tmp"  # munged (user munge) reaches its own directory inside
 # Every process this test starts carries this mark in its environment (the daemons, and through
-# them the jobs' steps and tasks), so that cleanup finds exactly those, by their pids.
+# sbatch the tasks), and slurmstepd, which clears its environment, holds its log files inside
+# $tmp open: cleanup finds exactly those, by their pids.
 export ORTHORL_SLURM_TEST="$tmp"
 export SLURM_CONF="$tmp/slurm.conf"
 
 marked_pids() {
   local found p
-  found="$(grep -lzxF "ORTHORL_SLURM_TEST=$tmp" /proc/[0-9]*/environ 2>/dev/null)" || true
+  found="$({ grep -lzxF "ORTHORL_SLURM_TEST=$tmp" /proc/[0-9]*/environ
+    find /proc/[0-9]*/fd /proc/[0-9]*/cwd -maxdepth 1 -lname "$tmp/*"; } 2>/dev/null |
+    cut -d/ -f3 | sort -u)" || true
   for p in $found; do
-    p="${p#/proc/}" && p="${p%/environ}"
-    # Not this shell, its subshell, nor the grep above (gone by now).
+    # Not this shell, its subshell, nor the grep and find above (gone by now).
     [ "$p" = "$$" ] || [ "$p" = "$BASHPID" ] || [ ! -e "/proc/$p" ] || echo "$p"
   done
 }
@@ -55,6 +57,14 @@ cleanup() {
     [ -n "${job:-}" ] && { echo "--- the array's jobs" >&2; scontrol show job -o "$job" >&2 || true; }
     for f in "$tmp"/log/*.log "$tmp"/sweep*/slurm-*.out; do
       [ -f "$f" ] && { echo "--- $f (last 20 lines)" >&2; tail -n 20 "$f" >&2; }
+    done
+  fi
+  # Slurm ends its own jobs first (KillWait=5), then every marked process goes.
+  if [ -n "${job:-}" ]; then
+    scancel "$job" 2>/dev/null || true
+    for n in $(seq 100); do
+      [ -z "$(squeue -h -j "$job" -t PD,R,CG,CF,S,RQ,RS,RH,SE 2>/dev/null)" ] && break
+      sleep 0.1
     done
   fi
   for sig in TERM KILL; do
