@@ -32,7 +32,6 @@ struct SweepArgs {
   std::string presets = "cartpole-dqn", ks = "none,1,2,3,4,8", projections = "fixed";
   rl::SweepSpec spec;
   int jobs = 2;
-  std::string slurm;
   bool emit_slurm = false, quiet = false;
 };
 

@@ -58,7 +58,8 @@ struct SweepReport {
 SweepReport run_sweep(const SweepSpec& spec, int jobs, const std::string& exe,
                       ProgressMode progress = ProgressMode::kOff);
 
-// A Slurm array script (one task per run) and its task list, written into the sweep dir.
+// A Slurm array script (one task per run, seed-major; every path absolute) and its task list,
+// written into the sweep dir; returns the script's path. docs/cluster.md says what a task does.
 std::string emit_slurm(const SweepSpec& spec, const std::string& exe);
 
 }  // namespace orthorl::rl
