@@ -123,7 +123,7 @@ wait_for 10 "munged's socket" test -S "$socket"
 node="$(hostname -s)"
 cat >"$SLURM_CONF" <<EOF
 ClusterName=orthorltest
-SlurmctldHost=$node
+SlurmctldHost=$node(127.0.0.1)
 SlurmctldPort=$(free_port)
 SlurmdPort=$(free_port)
 SlurmUser=root
