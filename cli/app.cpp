@@ -25,6 +25,7 @@ int run(int argc, char** argv) {
   add_report_command(app);
   add_demo_command(app);
   add_eval_command(app);
+  add_manifold_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

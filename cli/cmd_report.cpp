@@ -1,12 +1,6 @@
 // orthorl report: the table, k_min per env and the plots of a sweep directory.
 // The work lives in rl/experiments/report.cpp; this file parses, prints and runs tools/plot_report.py.
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,8 +8,6 @@
 #include "cli/commands.hpp"
 #include "rl/experiments/report.hpp"
 #include "tensor/error.hpp"
-
-extern char** environ;
 
 namespace orthorl::cli {
 
@@ -29,37 +21,6 @@ struct ReportArgs {
   bool no_plots = false;
 };
 
-// python3 tools/plot_report.py SWEEP_DIR from this source tree; no python3 or matplotlib is a
-// warning on stderr, never a failure of the report.
-void run_plots(const std::string& sweep) {
-  const std::string script = std::string(ORTHORL_SOURCE_DIR) + "/tools/plot_report.py";
-  if (!std::filesystem::exists(script)) {
-    std::fprintf(stderr, "orthorl report: warning: %s not found; no plots\n", script.c_str());
-    return;
-  }
-  std::vector<std::string> args = {"python3", script, sweep};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, "python3", nullptr, nullptr, argv.data(), environ);
-  if (rc != 0) {
-    std::fprintf(stderr,
-                 "orthorl report: warning: cannot run python3 (%s); no plots (install "
-                 "python3 and python3-matplotlib)\n",
-                 std::strerror(rc));
-    return;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    std::fprintf(stderr,
-                 "orthorl report: warning: %s failed (status %d); no plots (it needs "
-                 "python3-matplotlib)\n",
-                 script.c_str(), WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-}
-
 // The report of one or more sweeps into out, with every option: the command's callback and
 // report_sweep.
 void run_report(const std::vector<std::string>& sweeps, const std::string& out, int resamples,
@@ -71,7 +32,7 @@ void run_report(const std::vector<std::string>& sweeps, const std::string& out, 
   std::fputs(rl::format_report(report).c_str(), stdout);
   std::printf("wrote %s/report.json, scores_rliable.json, report.md\n", out.c_str());
   std::fflush(stdout);
-  if (plots) run_plots(out);
+  if (plots) run_plot_script("report", "plot_report.py", out);
 }
 
 }  // namespace

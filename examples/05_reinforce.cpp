@@ -95,6 +95,8 @@ class Reinforce : public rl::Agent {
   void evaluation_policy(const Tensor& obs, rl::PolicyStep& out) override {
     const Forward f = forward(obs);  // the mode of pi: the most probable action
     rl::argmax_rows(tape_.value(f.logits), out.actions);
+    const Tensor& v = tape_.value(f.value);
+    out.value.assign(v.data(), v.data() + v.numel());
     out.z = &tape_.value(f.z);
     out.h = &tape_.value(f.h);
   }

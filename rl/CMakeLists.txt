@@ -6,7 +6,7 @@ add_library(orthorl_rl
   core/progress.cpp core/signals.cpp
   agents/dqn.cpp agents/dqn_config.cpp agents/replay_buffer.cpp agents/returns.cpp
   agents/ppo.cpp agents/ppo_config.cpp
-  experiments/presets.cpp experiments/report.cpp experiments/statistics.cpp experiments/sweep.cpp)
+  experiments/manifold.cpp experiments/presets.cpp experiments/report.cpp experiments/statistics.cpp experiments/sweep.cpp)
 add_library(orthorl::rl ALIAS orthorl_rl)
 target_link_libraries(orthorl_rl PUBLIC orthorl::nn orthorl::envs nlohmann_json::nlohmann_json)
 # What built this binary, recorded in every config.json and printed by --version

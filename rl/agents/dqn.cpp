@@ -143,7 +143,11 @@ double DqnAgent::update(const ReplayBuffer::Batch& batch) {
 void DqnAgent::evaluation_policy(const Tensor& obs, PolicyStep& out) {
   eval_tape_.clear();
   const auto f = online_.features(eval_tape_, eval_tape_.leaf(obs));
-  argmax_rows(eval_tape_.value(online_.head(eval_tape_, 0, f.h)), out.actions);
+  const Tensor& q = eval_tape_.value(online_.head(eval_tape_, 0, f.h));
+  argmax_rows(q, out.actions);
+  out.value.resize(out.actions.size());
+  for (size_t i = 0; i < out.value.size(); ++i)
+    out.value[i] = q.data()[int64_t(i) * q.cols() + out.actions[i]];  // max_a Q
   out.z = &eval_tape_.value(f.z);
   out.h = &eval_tape_.value(f.h);
 }

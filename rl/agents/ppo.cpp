@@ -243,6 +243,8 @@ void PpoAgent::evaluation_policy(const Tensor& obs, PolicyStep& out) {
   eval_tape_.clear();
   const Outputs o = policy(eval_tape_, obs);
   argmax_rows(eval_tape_.value(o.logits), out.actions);
+  const Tensor& v = eval_tape_.value(o.values);
+  out.value.assign(v.data(), v.data() + v.numel());
   out.z = &eval_tape_.value(o.features.z);
   out.h = &eval_tape_.value(o.features.h);
 }

@@ -15,7 +15,7 @@ envs::VectorEnv::Factory env_factory(const RunConfig& c) {
 Evaluator::Evaluator(const RunConfig& c)
     : envs_(c.test_envs, env_factory(c), c.threads), test_epsilon_(c.test_epsilon) {}
 
-Evaluation Evaluator::run_seeded(uint64_t seed, const Policy& policy) {
+Evaluation Evaluator::run_seeded(uint64_t seed, const Policy& policy, const Observer& observe) {
   const int e = envs_.num_envs(), o = envs_.obs_size();
   const bool discrete = envs_.action_space().kind == envs::Space::Kind::kDiscrete;
   const int num_actions = envs_.action_space().n;
@@ -35,6 +35,7 @@ Evaluation Evaluator::run_seeded(uint64_t seed, const Policy& policy) {
     if (discrete && test_epsilon_ > 0)
       for (int i = 0; i < e; ++i)
         if (rng.uniform() < test_epsilon_) step_.actions[i] = int(rng.integer(uint64_t(num_actions)));
+    if (observe) observe(t, step_, running);
     // Features of the running episodes, every 10th step.
     if (t % 10 == 0) {
       const Tensor& z = *step_.z;

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "envs/vector_env.hpp"
@@ -30,6 +31,8 @@ struct PolicyStep {
   std::vector<float> box;     // (E, numel) Box actions, row-major
   const Tensor* z = nullptr;  // (E, D) encoder features of this batch
   const Tensor* h = nullptr;  // (E, k) bottleneck features
+  std::vector<float> value;   // (E) the policy's value estimate of each state (DQN: max_a Q;
+                              // PPO: V), for the value manifolds; empty if it gives none
 };
 
 struct Evaluation {
@@ -49,6 +52,10 @@ FeatureDiagnostics diagnose(const Evaluation& e);
 class Evaluator {
  public:
   using Policy = std::function<void(const Tensor& obs, PolicyStep& out)>;  // obs (E, O)
+  // Sees every step t: the policy's output (its actions as the envs get them) and which envs'
+  // episodes are still running (1) rather than ended and reset (0).
+  using Observer =
+      std::function<void(int t, const PolicyStep& step, std::span<const uint8_t> running)>;
 
   explicit Evaluator(const RunConfig& c);
   // Evaluation number evaluation_index of a run: run_seeded(kEvalSeed + evaluation_index).
@@ -56,7 +63,7 @@ class Evaluator {
     return run_seeded(kEvalSeed + evaluation_index, policy);
   }
   // The E episodes from reset(seed), and Rng(seed, Rng::kStreamAgent) for test_epsilon.
-  Evaluation run_seeded(uint64_t seed, const Policy& policy);
+  Evaluation run_seeded(uint64_t seed, const Policy& policy, const Observer& observe = {});
 
  private:
   envs::VectorEnv envs_;

@@ -192,3 +192,48 @@ TEST_CASE("env play --run draws a MinAtar frame per step of the trained policy")
   CHECK(rows.back().find("after " + std::to_string(frames) + " steps") != std::string::npos);
   CHECK(o.out.find("\x1b[2J") == std::string::npos);
 }
+
+TEST_CASE("manifold --run writes h, the value and the action of every evaluation step") {
+  const std::string& run = trained_run();
+  const std::string out = orthorl::testing::scratch_path("cli_manifold");
+  fs::remove_all(out);
+  const auto o =
+      run_binary({"manifold", "--run", run, "--episodes", "3", "--out", out, "--no-plots"});
+  REQUIRE_MESSAGE(o.status == 0, o.err);
+  const nlohmann::json m = nlohmann::json::parse(orthorl::read_file(out + "/manifold.json"));
+  CHECK(m["k"] == 2);
+  CHECK(m["episodes"] == 3);
+  CHECK(m["variant"] == "fixed-k2");
+  CHECK(m["eval_seed"] == 1'000'000'007ull + 2);  // the run's last evaluation's episodes
+  const std::string csv = orthorl::read_file(out + "/manifold.csv");
+  const auto rows = lines(csv);
+  REQUIRE(!rows.empty());
+  CHECK(rows.front() == "episode,t,action,value,h0,h1");
+  // One row per step of each episode, by episode then t.
+  size_t steps = 0;
+  for (const auto& l : m["lengths"]) steps += l.get<size_t>();
+  CHECK(rows.size() == steps + 1);
+  CHECK(rows[1].rfind("0,0,", 0) == 0);
+  CHECK(rows.back().rfind("2," + std::to_string(m["lengths"][2].get<int>() - 1) + ",", 0) == 0);
+  // The returns are the evaluator's: those of `eval` on the same episodes.
+  const auto e = run_binary({"eval", run, "--episodes", "3"});
+  REQUIRE(e.status == 0);
+  CHECK(nlohmann::json::parse(e.out)["returns"] == m["returns"]);
+  // The same request gives the same bytes.
+  const std::string again = out + "_again";
+  REQUIRE(run_binary({"manifold", "--run", run, "--episodes", "3", "--out", again, "--no-plots"})
+              .status == 0);
+  CHECK(orthorl::read_file(again + "/manifold.csv") == csv);
+}
+
+TEST_CASE("manifold refuses a missing run and bad counts with status 2") {
+  const std::string missing = orthorl::testing::scratch_path("cli_manifold_missing");
+  fs::remove_all(missing);
+  const auto o = run_binary({"manifold", "--run", missing});
+  CHECK(o.status == 2);
+  CHECK(o.err.find("is not a run directory") != std::string::npos);
+  const auto bad = run_binary({"manifold", "--run", trained_run(), "--episodes", "0"});
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--episodes 0; accepted: an integer in [1, 10000]") != std::string::npos);
+  CHECK(run_binary({"manifold"}).status == 2);
+}

@@ -40,3 +40,33 @@ TEST_CASE("plot_theory.py --help works, and by default it writes under runs/, no
   CHECK(fs::exists(dir / "runs/theory/gaussian_basis.png"));
   CHECK_FALSE(fs::exists(dir / "docs"));
 }
+
+TEST_CASE("plot_manifold.py draws h by value, action and time at k = 2, and says why not at k = 4") {
+  const auto help = run_program("python3", {kTools + "/plot_manifold.py", "--help"});
+  CHECK_MESSAGE(help.status == 0, help.err);
+  CHECK(help.out.find("usage: plot_manifold.py") != std::string::npos);
+  const fs::path dir = orthorl::testing::scratch_path("tools_manifold");
+  fs::create_directories(dir);
+  const auto missing = run_program("python3", {kTools + "/plot_manifold.py", dir.string()});
+  CHECK(missing.status == 2);
+  CHECK(missing.err.find("run `orthorl manifold --run RUN") != std::string::npos);
+  // Two short episodes of a k = 2 manifold, as `orthorl manifold` writes them.
+  const std::string meta = R"({"env": "CartPole-v1", "algorithm": "dqn", "variant": "fixed-k2",
+    "env_steps": 1000, "k": K})";
+  auto write = [&](int k, const std::string& rows) {
+    std::string m = meta;
+    m.replace(m.find('K'), 1, std::to_string(k));
+    orthorl::atomic_write_file((dir / "manifold.json").string(), m);
+    std::string header = "episode,t,action,value";
+    for (int j = 0; j < k; ++j) header += ",h" + std::to_string(j);
+    orthorl::atomic_write_file((dir / "manifold.csv").string(), header + "\n" + rows);
+  };
+  write(2, "0,0,1,1.5,0.1,0.2\n0,1,0,1.2,0.3,0.1\n0,2,1,0.9,0.2,-0.4\n1,0,0,1.4,-0.1,0.5\n");
+  const auto two = run_program("python3", {kTools + "/plot_manifold.py", dir.string()});
+  CHECK_MESSAGE(two.status == 0, two.err);
+  CHECK(fs::exists(dir / "manifold.png"));
+  write(4, "0,0,1,1.5,0.1,0.2,0.3,0.4\n");
+  const auto four = run_program("python3", {kTools + "/plot_manifold.py", dir.string()});
+  CHECK(four.status == 2);
+  CHECK(four.err.find("k = 4") != std::string::npos);
+}
