@@ -14,19 +14,26 @@ namespace orthorl {
 
 namespace {
 
-// Eigen's product for the shapes and types the kernel does not take.
-template <typename T>
-void eigen_gemm(const Eigen::Map<const MatrixRM<T>>& a, bool ta,
-                const Eigen::Map<const MatrixRM<T>>& b, bool tb, Eigen::Map<MatrixRM<T>>& c,
-                bool accumulate, const GemmEpilogue<T>& epilogue) {
+// C = f(op(A) op(B)) or C = f(C + op(A) op(B)) on Eigen's product, f the epilogue; the
+// operands are maps, or row blocks of them.
+template <typename T, typename OpA, typename OpB, typename C>
+void eigen_product(const OpA& a, const OpB& b, C&& c, bool accumulate,
+                   const GemmEpilogue<T>& epilogue) {
   if (!accumulate) c.setZero();
-  if (!ta && !tb) c.noalias() += a * b;
-  if (!ta && tb) c.noalias() += a * b.transpose();
-  if (ta && !tb) c.noalias() += a.transpose() * b;
-  if (ta && tb) c.noalias() += a.transpose() * b.transpose();
+  c.noalias() += a * b;
   if (epilogue.bias)
     c.rowwise() += Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(epilogue.bias, c.cols());
   if (epilogue.relu) c = c.cwiseMax(T(0));
+}
+
+// Calls f(op(A), op(B)) with each operand as stored or transposed.
+template <typename T, typename F>
+void with_ops(const Eigen::Map<const MatrixRM<T>>& a, bool ta,
+              const Eigen::Map<const MatrixRM<T>>& b, bool tb, F&& f) {
+  if (!ta && !tb) f(a, b);
+  if (!ta && tb) f(a, b.transpose());
+  if (ta && !tb) f(a.transpose(), b);
+  if (ta && tb) f(a.transpose(), b.transpose());
 }
 
 #if ORTHORL_AVX512_GEMM
@@ -297,23 +304,23 @@ GemmPath gemm_path(int m, int n, int k, bool trans_a) {
   return GemmPath::kEigen;
 }
 
+namespace {
+
+// Rows [r0, r0 + rows) of C from the same rows of op(A), on the path of the whole product.
 template <typename T>
-void gemm(const Eigen::Map<const MatrixRM<T>>& a, bool trans_a,
-          const Eigen::Map<const MatrixRM<T>>& b, bool trans_b, Eigen::Map<MatrixRM<T>> c,
-          bool accumulate, GemmEpilogue<T> epilogue) {
-  const int m = int(trans_a ? a.cols() : a.rows()), k = int(trans_a ? a.rows() : a.cols());
-  const int kb = int(trans_b ? b.cols() : b.rows()), n = int(trans_b ? b.rows() : b.cols());
-  ORTHORL_CHECK(k == kb && c.rows() == m && c.cols() == n,
-                "gemm: op(A) (" + std::to_string(m) + "," + std::to_string(k) + ") x op(B) (" +
-                    std::to_string(kb) + "," + std::to_string(n) + ") into C (" +
-                    std::to_string(c.rows()) + "," + std::to_string(c.cols()) +
-                    "): accepted are op(A) (M,K), op(B) (K,N), C (M,N)");
+void gemm_rows(const Eigen::Map<const MatrixRM<T>>& a, bool trans_a,
+               const Eigen::Map<const MatrixRM<T>>& b, bool trans_b, Eigen::Map<MatrixRM<T>>& c,
+               bool accumulate, const GemmEpilogue<T>& epilogue, int r0, int rows) {
+  const int m = int(c.rows());
 #if ORTHORL_AVX512_GEMM
   if constexpr (std::is_same_v<T, float>) {
+    const int n = int(c.cols()), k = int(trans_a ? a.rows() : a.cols());
     const GemmPath path = gemm_path(m, n, k, trans_a);
+    const float* a0 = a.data() + (trans_a ? int64_t(r0) : int64_t(r0) * a.cols());
+    float* c0 = c.data() + int64_t(r0) * n;
     if (path == GemmPath::kTiles) {
-      kernel_gemm(a.data(), int(a.cols()), trans_a, b.data(), int(b.cols()), trans_b, c.data(),
-                  int(c.cols()), m, n, k, accumulate, epilogue);
+      kernel_gemm(a0, int(a.cols()), trans_a, b.data(), int(b.cols()), trans_b, c0, n, rows, n, k,
+                  accumulate, epilogue);
       return;
     }
     if (path == GemmPath::kDots) {
@@ -327,13 +334,53 @@ void gemm(const Eigen::Map<const MatrixRM<T>>& a, bool trans_a,
         bt = copy;
         ldbt = k;
       }
-      dot_gemm(a.data(), int(a.cols()), bt, ldbt, c.data(), int(c.cols()), m, n, k, accumulate,
-               epilogue);
+      dot_gemm(a0, int(a.cols()), bt, ldbt, c0, n, rows, n, k, accumulate, epilogue);
       return;
     }
   }
 #endif
-  eigen_gemm(a, trans_a, b, trans_b, c, accumulate, epilogue);
+  with_ops(a, trans_a, b, trans_b, [&](const auto& oa, const auto& ob) {
+    if (r0 == 0 && rows == m) {
+      eigen_product(oa, ob, c, accumulate, epilogue);
+    } else {
+      eigen_product(oa.middleRows(r0, rows), ob, c.middleRows(r0, rows), accumulate, epilogue);
+    }
+  });
+}
+
+thread_local int t_gemm_threads = 1;
+
+}  // namespace
+
+void set_gemm_threads(int threads) { t_gemm_threads = std::max(1, threads); }
+int gemm_threads() { return t_gemm_threads; }
+
+int gemm_blocks(int64_t macs) {
+  if (macs < kGemmSplitMacs) return 1;
+  return int(std::min<int64_t>(kGemmMaxBlocks, macs / (kGemmSplitMacs / 2)));
+}
+
+int gemm_row_blocks(int m, int n, int k) {
+  return std::max(1, std::min(gemm_blocks(int64_t(m) * n * k), m / kGemmMinBlockRows));
+}
+
+template <typename T>
+void gemm(const Eigen::Map<const MatrixRM<T>>& a, bool trans_a,
+          const Eigen::Map<const MatrixRM<T>>& b, bool trans_b, Eigen::Map<MatrixRM<T>> c,
+          bool accumulate, GemmEpilogue<T> epilogue) {
+  const int m = int(trans_a ? a.cols() : a.rows()), k = int(trans_a ? a.rows() : a.cols());
+  const int kb = int(trans_b ? b.cols() : b.rows()), n = int(trans_b ? b.rows() : b.cols());
+  ORTHORL_CHECK(k == kb && c.rows() == m && c.cols() == n,
+                "gemm: op(A) (" + std::to_string(m) + "," + std::to_string(k) + ") x op(B) (" +
+                    std::to_string(kb) + "," + std::to_string(n) + ") into C (" +
+                    std::to_string(c.rows()) + "," + std::to_string(c.cols()) +
+                    "): accepted are op(A) (M,K), op(B) (K,N), C (M,N)");
+  // Row blocks of ceil(M / blocks) rows, the last one shorter; one block is the whole product.
+  const int blocks = gemm_row_blocks(m, n, k), rows = (m + blocks - 1) / blocks;
+  for_each_block(blocks, [&](int blk) {
+    const int r0 = blk * rows;
+    gemm_rows(a, trans_a, b, trans_b, c, accumulate, epilogue, r0, std::min(rows, m - r0));
+  });
 }
 
 template void gemm<float>(const Eigen::Map<const MatrixRM<float>>&, bool,

@@ -16,7 +16,16 @@
 //
 // Determinism: each element of C is summed over k in a fixed order that depends only on K,
 // so the bits depend on the shapes and the inputs, never on threads or alignment.
+//
+// Threads: a product of at least kGemmSplitMacs multiply-adds is cut into row blocks of C whose
+// count and bounds depend on (M, N, K) alone (gemm_row_blocks), and each block is one product of
+// its own, on the kernel or on Eigen. The blocks run on up to gemm_threads() threads of an
+// OpenMP team; whether one thread runs them all or several share them, each block computes the
+// same bits, so the result does not depend on the thread count. Smaller products (every DQN
+// product at the presets' shapes) run as one product, exactly as without threads.
 #pragma once
+
+#include <algorithm>
 
 #include "tensor/tensor.hpp"
 
@@ -29,6 +38,44 @@ inline constexpr int kGemmDotMinK = 64;  // dots need a long inner dimension to 
 GemmPath gemm_path(int m, int n, int k, bool trans_a);
 // "orthorl AVX-512 kernels" or "Eigen": what this build runs float32 products on.
 const char* gemm_backend();
+
+// The threads the calling thread's large products (and for_each_block) may use; 1 by default
+// and in every OpenMP worker, so a block never forks again.
+void set_gemm_threads(int threads);
+int gemm_threads();
+// Sets gemm_threads() for a scope, then restores the previous value.
+class GemmThreadsScope {
+ public:
+  explicit GemmThreadsScope(int threads) : previous_(gemm_threads()) { set_gemm_threads(threads); }
+  ~GemmThreadsScope() { set_gemm_threads(previous_); }
+  GemmThreadsScope(const GemmThreadsScope&) = delete;
+  GemmThreadsScope& operator=(const GemmThreadsScope&) = delete;
+
+ private:
+  int previous_;
+};
+
+// Work of W multiply-adds is cut into gemm_blocks(W) blocks: 1 below kGemmSplitMacs (a fork and
+// join would cost more than it saves), else one block per kGemmSplitMacs / 2, at most
+// kGemmMaxBlocks. A product's row blocks (at least kGemmMinBlockRows rows each) follow from it.
+inline constexpr int64_t kGemmSplitMacs = int64_t(1) << 24;
+inline constexpr int kGemmMaxBlocks = 4;
+inline constexpr int kGemmMinBlockRows = 8;
+int gemm_blocks(int64_t macs);
+int gemm_row_blocks(int m, int n, int k);
+
+// Runs f(b) for b = 0 .. blocks - 1, on up to gemm_threads() threads. The blocks must write
+// disjoint memory; what each computes must not depend on which thread runs it.
+template <typename F>
+void for_each_block(int blocks, F&& f) {
+  const int threads = std::min(gemm_threads(), blocks);
+  if (threads <= 1) {
+    for (int b = 0; b < blocks; ++b) f(b);
+    return;
+  }
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int b = 0; b < blocks; ++b) f(b);
+}
 
 // What a product does to C after the sum, while C is still in registers: add a bias row
 // (N values, broadcast over the rows), then clamp at zero.

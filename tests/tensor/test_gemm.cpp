@@ -130,3 +130,59 @@ TEST_CASE("gemm's epilogue adds the bias row and clamps, on the kernel's path an
     CHECK(clamped < m * n);
   }
 }
+
+TEST_CASE("gemm cuts only products of 2^24 multiply-adds or more into row blocks, by shape") {
+  // The DQN presets' products (batch 128, widths 128 and 4) stay whole.
+  CHECK(gemm_row_blocks(128, 128, 128) == 1);
+  CHECK(gemm_row_blocks(128, 2, 128) == 1);
+  CHECK(gemm_row_blocks(2048, 128, 4) == 1);
+  // The PPO update's dense layer and its 64-row rollout forward; the conv's patches product.
+  CHECK(gemm_row_blocks(1024, 256, 1024) == kGemmMaxBlocks);
+  CHECK(gemm_row_blocks(64, 256, 1024) == 2);
+  CHECK(gemm_row_blocks(65536, 16, 36) == kGemmMaxBlocks);
+  // Never blocks of fewer than kGemmMinBlockRows rows.
+  CHECK(gemm_row_blocks(12, 4096, 4096) == 1);
+  CHECK(gemm_row_blocks(16, 4096, 4096) == 2);
+  CHECK(gemm_blocks(kGemmSplitMacs - 1) == 1);
+  CHECK(gemm_blocks(kGemmSplitMacs) == 2);
+}
+
+TEST_CASE("a product cut into row blocks matches a float64 product for every transpose case") {
+  // 1001 x 257 x 130: three blocks of 334, 334 and 333 rows.
+  REQUIRE(gemm_row_blocks(1001, 257, 130) == 3);
+  int seed = 100;
+  for (int threads : {1, 2})
+    for (int t = 0; t < 4; ++t)
+      for (bool acc : {false, true}) {
+        CAPTURE(threads);
+        CAPTURE(t);
+        CAPTURE(acc);
+        const GemmThreadsScope scope(threads);
+        CHECK(gemm_error(1001, 257, 130, t & 1, t & 2, acc, ++seed) < 1e-6);
+      }
+}
+
+TEST_CASE("a product cut into row blocks gives the same bits at 1, 2 and 3 threads") {
+  const int m = 1001, n = 257, k = 130;
+  Rng rng(13);
+  const MatrixRM<float> a = uniform(k, m, rng), b = uniform(n, k, rng), bias = uniform(1, n, rng);
+  const MatrixRM<float> c0 = uniform(m, n, rng);
+  std::vector<MatrixRM<float>> out;
+  for (int threads : {1, 2, 3}) {
+    const GemmThreadsScope scope(threads);
+    CHECK(gemm_threads() == threads);
+    MatrixRM<float> c = c0, d(m, n);
+    gemm<float>(MapF(a.data(), k, m), true, MapF(b.data(), n, k), true,
+                Eigen::Map<MatrixRM<float>>(c.data(), m, n), true);
+    gemm<float>(MapF(a.data(), k, m), true, MapF(b.data(), n, k), true,
+                Eigen::Map<MatrixRM<float>>(d.data(), m, n), false,
+                GemmEpilogue<float>{bias.data(), true});
+    out.push_back(c);
+    out.push_back(d);
+  }
+  CHECK(gemm_threads() == 1);
+  for (size_t i = 2; i < out.size(); ++i) {
+    CAPTURE(i);
+    CHECK(std::equal(out[i].data(), out[i].data() + out[i].size(), out[i % 2].data()));
+  }
+}
