@@ -1,7 +1,11 @@
-// 2-D convolution by im2col and one GEMM per sample.
+// 2-D convolution by im2col of the whole batch and one GEMM per product.
 // Shapes: x (N, C, H, W), w (O, C, KH, KW), bias (O), y (N, O, OH, OW),
-// P = OH OW output positions, K = C KH KW patch length; aux holds the patches (N P, K).
+// P = OH OW output positions, K = C KH KW patch length, R = N P patch rows (sample, position).
+// aux holds the patches (R, K); index the input element of each (position, patch entry), -1 for
+// padding; scratch holds y with positions as rows, yt (R, O), and in the backward dyt (R, O), the
+// patches' gradient (R, K) and one partial weight and bias gradient (O K + O) per sample chunk.
 #include "autograd/ops.hpp"
+#include "tensor/gemm.hpp"
 
 namespace orthorl::autograd {
 
@@ -12,6 +16,11 @@ struct ConvGeom {
   int n, c, h, w, o, kh, kw, stride, pad, oh, ow;
   int p() const { return oh * ow; }
   int k() const { return c * kh * kw; }
+  int64_t rows() const { return int64_t(n) * p(); }
+  // Samples are cut into chunks by the size of one product alone, never by the thread count:
+  // the weight gradient sums one partial per chunk, in chunk order.
+  int chunks() const { return std::min(n, gemm_blocks(rows() * o * k())); }
+  int chunk_samples() const { return (n + chunks() - 1) / chunks(); }
 };
 
 // For every output position and patch entry, the input element it reads, or -1 for padding.
@@ -29,10 +38,23 @@ void for_each_tap(const ConvGeom& g, F&& f) {
           }
 }
 
+// f(s0, s1) for the samples [s0, s1) of every chunk, chunks on up to gemm_threads() threads.
+template <typename F>
+void for_each_chunk(const ConvGeom& g, F&& f) {
+  const int per = g.chunk_samples();
+  for_each_block(g.chunks(), [&](int b) { f(b * per, std::min(g.n, (b + 1) * per)); });
+}
+
+template <typename T>
+Eigen::Map<const MatrixRM<T>> cmap(const T* data, int64_t rows, int64_t cols) {
+  return Eigen::Map<const MatrixRM<T>>(data, rows, cols);
+}
+
 }  // namespace
 
-// y_n = W (O, K) patches_n^T (K, P) + bias;  dW += sum_n dy_n patches_n,  dbias += sum dy,
-// dpatches_n = dy_n^T W, scattered back onto dx (col2im).
+// yt = patches W^T + bias (one product over all R rows), y_n = yt_n^T;  dyt_n = dy_n^T,
+// dW += sum over chunks of dyt_c^T patches_c,  dbias += column sums of dyt,
+// dpatches = dyt W, scattered back onto dx (col2im).
 template <typename T>
 Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
   const TensorT<T>& v = t.value(x);
@@ -55,49 +77,78 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
   Node<T>& n = t.push("conv2d", {x, w, bias});
   n.i = {g.kh, g.kw, stride, padding, g.oh, g.ow};
   n.value.resize(Shape{g.n, g.o, g.oh, g.ow});
-  n.aux.resize(Shape{g.n * g.p(), g.k()});
+  n.aux.resize(Shape{int(g.rows()), g.k()});
+  n.scratch.resize(Shape{int(g.rows()), g.o});
+  const int pk = g.p() * g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();
+  n.index.resize(size_t(pk));
+  for_each_tap(g, [&](int pos, int col, int at) { n.index[size_t(pos) * g.k() + col] = at; });
   // im2col: row (sample, position), column (channel, ky, kx).
-  for (int s = 0; s < g.n; ++s) {
-    const T* xs = v.data() + int64_t(s) * g.c * g.h * g.w;
-    T* ps = n.aux.data() + int64_t(s) * g.p() * g.k();
-    for_each_tap(g, [&](int pos, int col, int at) {
-      ps[int64_t(pos) * g.k() + col] = at >= 0 ? xs[at] : T(0);
-    });
-  }
-  using Mat = MatrixRM<T>;
-  const Eigen::Map<const Mat> wm(k.data(), g.o, g.k());
-  const auto bm = t.value(bias).array();
-  for (int s = 0; s < g.n; ++s) {
-    Eigen::Map<Mat> ys(n.value.data() + int64_t(s) * g.o * g.p(), g.o, g.p());
-    const Eigen::Map<const Mat> ps(n.aux.data() + int64_t(s) * g.p() * g.k(), g.p(), g.k());
-    ys.noalias() = wm * ps.transpose();
-    ys.colwise() += bm.matrix().reshaped();
-  }
+  const int* taps = n.index.data();
+  for_each_chunk(g, [&](int s0, int s1) {
+    for (int s = s0; s < s1; ++s) {
+      const T* xs = v.data() + int64_t(s) * chw;
+      T* ps = n.aux.data() + int64_t(s) * pk;
+      for (int e = 0; e < pk; ++e) ps[e] = taps[e] >= 0 ? xs[taps[e]] : T(0);
+    }
+  });
+  // yt (R, O) = patches (R, K) W^T (K, O) + bias, then y_s (O, P) = yt_s^T per sample.
+  gemm<T>(cmap(n.aux.data(), g.rows(), g.k()), false, cmap(k.data(), g.o, g.k()), true,
+          n.scratch.mat(), false, GemmEpilogue<T>{t.value(bias).data(), false});
+  for_each_chunk(g, [&](int s0, int s1) {
+    for (int s = s0; s < s1; ++s)
+      Eigen::Map<MatrixRM<T>>(n.value.data() + int64_t(s) * op, g.o, g.p()) =
+          cmap(n.scratch.data() + int64_t(s) * op, g.p(), g.o).transpose();
+  });
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const TensorT<T>& v = t.value({n.in[0]});
     const TensorT<T>& k = t.value({n.in[1]});
     const ConvGeom g{v.dim(0), v.dim(1), v.dim(2), v.dim(3), k.dim(0), n.i[0],
                      n.i[1],   n.i[2],   n.i[3],   n.i[4],   n.i[5]};
-    using Mat = MatrixRM<T>;
-    const Eigen::Map<const Mat> wm(k.data(), g.o, g.k());
-    n.scratch.resize(Shape{g.p(), g.k()});
-    Eigen::Map<Mat> dp(n.scratch.data(), g.p(), g.k());
-    for (int s = 0; s < g.n; ++s) {
-      const Eigen::Map<const Mat> dy(n.grad.data() + int64_t(s) * g.o * g.p(), g.o, g.p());
-      const Eigen::Map<const Mat> ps(n.aux.data() + int64_t(s) * g.p() * g.k(), g.p(), g.k());
-      if (t.requires_grad({n.in[1]})) {
-        Eigen::Map<Mat> dw(t.grad({n.in[1]}).data(), g.o, g.k());
-        dw.noalias() += dy * ps;
-      }
-      if (t.requires_grad({n.in[2]})) t.grad({n.in[2]}).mat().reshaped() += dy.rowwise().sum();
-      if (t.requires_grad({n.in[0]})) {
-        dp.noalias() = dy.transpose() * wm;
-        T* dxs = t.grad({n.in[0]}).data() + int64_t(s) * g.c * g.h * g.w;
-        for_each_tap(g, [&](int pos, int col, int at) {
-          if (at >= 0) dxs[at] += dp(pos, col);
-        });
-      }
+    const bool dx_wanted = t.requires_grad({n.in[0]}), dw_wanted = t.requires_grad({n.in[1]}),
+               db_wanted = t.requires_grad({n.in[2]});
+    const int64_t r = g.rows(), ok = int64_t(g.o) * g.k();
+    const int pk = g.p() * g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();
+    // scratch: dyt (R, O), dpatches (R, K), then the chunks' partials (O K + O each).
+    n.scratch.resize(Shape{int(r * g.o + r * g.k() + g.chunks() * (ok + g.o))});
+    T* dyt = n.scratch.data();
+    T* dpatches = dyt + r * g.o;
+    T* partials = dpatches + r * g.k();
+    for_each_chunk(g, [&](int s0, int s1) {
+      // dyt_s (P, O) = dy_s^T; this chunk's dW (O, K) = dyt^T patches and dbias = sums of dyt.
+      for (int s = s0; s < s1; ++s)
+        Eigen::Map<MatrixRM<T>>(dyt + int64_t(s) * op, g.p(), g.o) =
+            cmap(n.grad.data() + int64_t(s) * op, g.o, g.p()).transpose();
+      const int64_t row0 = int64_t(s0) * g.p(), rows = int64_t(s1 - s0) * g.p();
+      T* part = partials + (s0 / g.chunk_samples()) * (ok + g.o);
+      const auto dy_chunk = cmap(dyt + row0 * g.o, rows, g.o);
+      if (dw_wanted)
+        gemm<T>(dy_chunk, true, cmap(n.aux.data() + row0 * g.k(), rows, g.k()), false,
+                Eigen::Map<MatrixRM<T>>(part, g.o, g.k()), false);
+      if (db_wanted)
+        Eigen::Map<Eigen::Matrix<T, 1, Eigen::Dynamic>>(part + ok, g.o) = dy_chunk.colwise().sum();
+    });
+    // Partials summed in chunk order.
+    T* dw = dw_wanted ? t.grad({n.in[1]}).data() : nullptr;
+    T* db = db_wanted ? t.grad({n.in[2]}).data() : nullptr;
+    for (int c = 0; c < g.chunks(); ++c) {
+      const T* part = partials + c * (ok + g.o);
+      for (int64_t e = 0; dw && e < ok; ++e) dw[e] += part[e];
+      for (int e = 0; db && e < g.o; ++e) db[e] += part[ok + e];
     }
+    if (!dx_wanted) return;
+    // dpatches (R, K) = dyt (R, O) W (O, K), then col2im per sample.
+    gemm<T>(cmap(dyt, r, g.o), false, cmap(k.data(), g.o, g.k()), false,
+            Eigen::Map<MatrixRM<T>>(dpatches, r, g.k()), false);
+    const int* taps = n.index.data();
+    T* dx = t.grad({n.in[0]}).data();
+    for_each_chunk(g, [&](int s0, int s1) {
+      for (int s = s0; s < s1; ++s) {
+        const T* dps = dpatches + int64_t(s) * pk;
+        T* dxs = dx + int64_t(s) * chw;
+        for (int e = 0; e < pk; ++e)
+          if (taps[e] >= 0) dxs[taps[e]] += dps[e];
+      }
+    });
   };
   return Var{t.size() - 1};
 }

@@ -1,5 +1,7 @@
 #include "autograd/ops.hpp"
 #include "grad_helpers.hpp"
+#include "tensor/gemm.hpp"
+#include "tensor/rng.hpp"
 
 using namespace orthorl;
 using namespace orthorl::autograd;
@@ -67,6 +69,72 @@ TEST_CASE("conv2d forward equals a direct loop") {
           worst = std::max(worst, std::abs(acc - out[((n * 3 + o) * 3 + oy) * 2 + ox]));
         }
   CHECK(worst < 1e-12);
+}
+
+TEST_CASE("conv2d over a batch cut into sample chunks equals a direct loop, forward and backward") {
+  // 512 samples, padding 1: 51,200 patch rows, 3 chunks of 171, 171 and 170 samples.
+  const int n = 512, c = 4, side = 10, o = 16, kk = 3, pad = 1;
+  const auto x = random_tensor(Shape{n, c, side, side}, 57);
+  const auto w = random_tensor(Shape{o, c, kk, kk}, 58);
+  const auto b = random_tensor(Shape{o}, 59);
+  const auto r = random_tensor(Shape{n, o, side, side}, 60);
+  REQUIRE(gemm_blocks(int64_t(n) * side * side * o * c * kk * kk) == 3);
+  Tensor64 dx(x.shape()), dw(w.shape()), db(b.shape());
+  Tape<double> t;
+  Var y = conv2d(t, t.leaf(x, &dx), t.leaf(w, &dw), t.leaf(b, &db), 1, pad);
+  t.backward(y, r);
+  // The loop: y = b + sum w x over the taps inside; dx, dw, db from the seed r = dL/dy.
+  Tensor64 ey(r.shape()), ex(x.shape()), ew(w.shape()), eb(b.shape());
+  for (int s = 0; s < n; ++s)
+    for (int f = 0; f < o; ++f)
+      for (int oy = 0; oy < side; ++oy)
+        for (int ox = 0; ox < side; ++ox) {
+          const int64_t at = ((int64_t(s) * o + f) * side + oy) * side + ox;
+          double acc = b[f];
+          for (int ch = 0; ch < c; ++ch)
+            for (int ky = 0; ky < kk; ++ky)
+              for (int kx = 0; kx < kk; ++kx) {
+                const int iy = oy - pad + ky, ix = ox - pad + kx;
+                if (iy < 0 || iy >= side || ix < 0 || ix >= side) continue;
+                const int64_t xi = ((int64_t(s) * c + ch) * side + iy) * side + ix;
+                const int wi = ((f * c + ch) * kk + ky) * kk + kx;
+                acc += w[wi] * x[xi];
+                ex[xi] += r[at] * w[wi];
+                ew[wi] += r[at] * x[xi];
+              }
+          ey[at] = acc;
+          eb[f] += r[at];
+        }
+  auto worst = [](const Tensor64& a, const Tensor64& e) {
+    return (a.array() - e.array()).abs().maxCoeff() / (1 + e.array().abs().maxCoeff());
+  };
+  CHECK(worst(t.value(y), ey) < 1e-12);
+  CHECK(worst(dx, ex) < 1e-12);
+  CHECK(worst(dw, ew) < 1e-12);
+  CHECK(worst(db, eb) < 1e-12);
+  CHECK(ew.array().abs().maxCoeff() > 1);
+}
+
+TEST_CASE("conv2d gives the same bits at 1 and 2 threads, forward and backward") {
+  const int n = 1024, c = 4, side = 10, o = 16;
+  Rng rng(61);
+  Tensor x(Shape{n, c, side, side}), w(Shape{o, c, 3, 3}), b(Shape{o}), r(Shape{n, o, 8, 8});
+  for (Tensor* v : {&x, &w, &b, &r})
+    for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = float(rng.uniform(-1, 1));
+  std::vector<Tensor> out;
+  for (int threads : {1, 2}) {
+    const GemmThreadsScope scope(threads);
+    Tensor dx(x.shape()), dw(w.shape()), db(b.shape());
+    Tape<float> t;
+    Var y = conv2d(t, t.leaf(x, &dx), t.leaf(w, &dw), t.leaf(b, &db));
+    t.backward(y, r);
+    const Tensor* parts[] = {&t.value(y), &dx, &dw, &db};
+    for (const Tensor* v : parts) out.push_back(*v);
+  }
+  for (size_t i = 0; i < 4; ++i) {
+    CAPTURE(i);
+    CHECK(out[i].identical(out[i + 4]));
+  }
 }
 
 TEST_CASE("conv2d rejects mismatched channels and oversized kernels") {
