@@ -8,6 +8,7 @@
 
 #include "rl/core/build_info.hpp"
 #include "rl/core/signals.hpp"
+#include "tensor/gemm.hpp"
 
 namespace orthorl::rl {
 
@@ -54,6 +55,8 @@ Run::Run(RunSpec spec, TrainOptions options)
 }
 
 TrainResult Run::train(Agent& agent) {
+  // The run's threads also share the large products of its updates (the same bytes).
+  const GemmThreadsScope gemm_threads(spec_.run.threads);
   start_ = Clock::now();
   if (opt_.resume) {
     load_checkpoint(agent);

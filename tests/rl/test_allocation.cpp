@@ -17,6 +17,7 @@
 
 #include "rl/agents/dqn.hpp"
 #include "rl/agents/ppo.hpp"
+#include "tensor/gemm.hpp"
 
 namespace {
 
@@ -265,6 +266,35 @@ TEST_CASE("a steady-state PPO iteration (rollout, GAE, every minibatch update) a
   }
   CHECK(news == 0);
   CHECK(mallocs == 0);
+}
+
+TEST_CASE("a steady-state PPO iteration at the preset's shapes allocates nothing, at 1 and 2 "
+          "threads") {
+  // The preset's network and 1024-row minibatches, so the conv's sample chunks and the dense
+  // layer's row blocks run, on the caller alone and across an OpenMP team of two.
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    orthorl::rl::PpoExperiment c = orthorl::rl::ppo_defaults("Breakout-MinAtar");
+    c.run.num_envs = 16;
+    c.algo.num_steps = 64;
+    c.algo.num_minibatches = 1;
+    c.algo.update_epochs = 1;
+    c.run.threads = threads;
+    const orthorl::GemmThreadsScope scope(threads);
+    orthorl::rl::PpoAgent agent(c, 6);
+    agent.start(6);
+    for (int i = 0; i < 3; ++i) agent.iterate();
+    long news = 0, mallocs = 0;
+    {
+      AllocationCount count;
+      agent.iterate();
+      agent.iterate();
+      news = count.new_calls();
+      mallocs = count.malloc_calls();
+    }
+    CHECK(news == 0);
+    CHECK(mallocs == 0);
+  }
 }
 
 TEST_CASE("the DQN update lowers its TD loss on a fixed minibatch") {

@@ -9,6 +9,7 @@
 #include "rl/experiments/presets.hpp"
 #include "run_compare.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tensor/gemm.hpp"
 #include "tests/scratch.hpp"
 
 using namespace orthorl;
@@ -109,6 +110,32 @@ TEST_CASE("a PPO run gives identical bytes at 1 and 2 threads") {
   train_ppo(c, 3, {b});
   CHECK(r.status == "finished");
   CHECK(r.metrics.size() == 3);
+  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
+  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
+  CHECK(state_without_wall(a) == state_without_wall(b));
+}
+
+TEST_CASE("a PPO run whose update products are cut into blocks gives identical bytes at 1 and 2 "
+          "threads") {
+  // The preset's network and 1024-row minibatch (16 envs x 64 steps, one minibatch): the dense
+  // layer's products (1024 x 1024 x 256) and the conv's are cut into blocks and, at 2 threads,
+  // shared by the team.
+  PpoExperiment c = ppo_defaults("Breakout-MinAtar");
+  c.run.num_envs = 16;
+  c.algo.num_steps = 64;
+  c.algo.num_minibatches = 1;
+  c.algo.update_epochs = 2;
+  c.run.total_timesteps = 16 * 64 * 2;
+  c.run.num_evals = 2;
+  c.run.test_envs = 4;
+  c.run.checkpoint_every_evals = 1;
+  REQUIRE(gemm_row_blocks(1024, c.network.encoder_width, 1024) > 1);
+  const std::string a = tmpdir("big_t1"), b = tmpdir("big_t2");
+  c.run.threads = 1;
+  const TrainResult r = train_ppo(c, 4, {a});
+  c.run.threads = 2;
+  train_ppo(c, 4, {b});
+  CHECK(r.status == "finished");
   CHECK(metrics_without_wall(a) == metrics_without_wall(b));
   CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
   CHECK(state_without_wall(a) == state_without_wall(b));
