@@ -8,6 +8,9 @@
 // sum(y * R)) into the conv's weight and bias. Observations take no gradient in an agent
 // (input_grad:0); input_grad:1 also runs conv2d's col2im and permute's backward. permute alone
 // runs forward only at input_grad:0 (nothing on its tape takes a gradient), forward+backward at 1.
+// The conv's rate: its GEMM FLOPs (2 N P O K for y, as many for dW, and for dx at input_grad:1;
+// P = 64 output pixels, K = 9 C) over the median time, and that against this CPU's measured
+// single-core peak (bench/fma_peak.hpp, same program).
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -16,6 +19,7 @@
 #include <string>
 
 #include "autograd/ops.hpp"
+#include "bench/fma_peak.hpp"
 #include "bench/median_reporter.hpp"
 #include "nn/conv2d.hpp"
 
@@ -31,6 +35,13 @@ constexpr int kSide = 10, kFilters = 16, kKernel = 3;
 constexpr std::array<int, 2> kBatches{1024, 64};
 constexpr std::array<int, 2> kChannels{4, 10};  // Breakout, Seaquest
 constexpr double kWorthNhwcConv = 0.10;         // permute's share above which an NHWC conv pays
+
+// GEMM FLOPs of one forward+backward of the conv alone.
+double conv_flops(int n, int c, bool input_grad) {
+  const int out = kSide - kKernel + 1;
+  const double product = 2.0 * n * out * out * kFilters * c * kKernel * kKernel;
+  return product * (input_grad ? 3 : 2);
+}
 
 enum class Variant { kConv, kPermuteConv, kPermute };
 constexpr std::array<const char*, 3> kVariantNames{"Conv2d_nchw", "Conv2d_permuted_nhwc",
@@ -83,6 +94,7 @@ int main(int argc, char** argv) {
   // Registered in threes (conv, permute + conv, permute) at every shape.
   constexpr std::array<Variant, 3> kVariants{Variant::kConv, Variant::kPermuteConv,
                                              Variant::kPermute};
+  orthorl::bench::register_fma_peak();
   for (int n : kBatches)
     for (int c : kChannels)
       for (bool input_grad : {false, true})
@@ -96,8 +108,10 @@ int main(int argc, char** argv) {
   // Permute's share of the conv from the medians: (permute + conv) / conv - 1, and permute / conv;
   // the verdict reads the second, the direct one (the first subtracts two close, noisy times).
   std::FILE* out = reporter.summary_stream();
-  std::fprintf(out, "\n%5s %3s %10s %10s %16s %10s %11s %9s\n", "N", "C", "input_grad", "conv us",
-               "permute+conv us", "difference", "permute us", "permute");
+  const double peak = orthorl::bench::report_fma_peak(reporter);
+  std::fprintf(out, "\n%5s %3s %10s %10s %8s %8s %16s %10s %11s %9s\n", "N", "C", "input_grad",
+               "conv us", "GFLOP/s", "of peak", "permute+conv us", "difference", "permute us",
+               "permute");
   double worst = -1;
   for (int n : kBatches)
     for (int c : kChannels)
@@ -106,9 +120,10 @@ int main(int argc, char** argv) {
         const double both = reporter.seconds(case_name(Variant::kPermuteConv, n, c, input_grad));
         const double alone = reporter.seconds(case_name(Variant::kPermute, n, c, input_grad));
         if (std::isnan(conv) || std::isnan(both) || std::isnan(alone)) continue;  // filtered out
-        std::fprintf(out, "%5d %3d %10d %10.1f %16.1f %+9.1f%% %11.1f %8.1f%%\n", n, c,
-                     int(input_grad), conv * 1e6, both * 1e6, 100 * (both / conv - 1), alone * 1e6,
-                     100 * alone / conv);
+        const double rate = conv_flops(n, c, input_grad) / conv;
+        std::fprintf(out, "%5d %3d %10d %10.1f %8.1f %7.1f%% %16.1f %+9.1f%% %11.1f %8.1f%%\n", n,
+                     c, int(input_grad), conv * 1e6, rate * 1e-9, 100 * rate / peak, both * 1e6,
+                     100 * (both / conv - 1), alone * 1e6, 100 * alone / conv);
         worst = std::max(worst, alone / conv);
       }
   if (worst >= 0)

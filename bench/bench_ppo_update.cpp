@@ -2,7 +2,9 @@
 // the conv encoder, projection and both heads, the clipped losses, backward, global-norm
 // clipping, Adam; the minatar-ppo preset's network on Breakout-MinAtar, 1024 rows), in
 // microseconds for a bottleneck and the baseline, its GEMM FLOP count (ppo_update_flops) and its
-// FLOP floor at this CPU's measured single-core fp32 peak (bench/fma_peak.hpp, same program).
+// FLOP floor at this CPU's measured single-core fp32 peak (bench/fma_peak.hpp, same program);
+// at 1 thread, and at 2 with the large products cut into blocks across an OpenMP team
+// (tensor/gemm.hpp; the same bytes), with the speed-up of 2 threads over 1.
 // M = minibatch rows, C = channels, F = conv filters, P = conv output pixels (8 x 8),
 // D = encoder width, k = bottleneck, A = actions.
 #include <benchmark/benchmark.h>
@@ -16,6 +18,7 @@
 #include "bench/median_reporter.hpp"
 #include "envs/registry.hpp"
 #include "rl/agents/ppo.hpp"
+#include "tensor/gemm.hpp"
 
 namespace {
 
@@ -39,12 +42,16 @@ double ppo_update_flops(int k, ProjectionMode mode) {
 struct Variant {
   int k;
   ProjectionMode mode;
+  int threads;
 };
-const std::vector<Variant> kVariants = {{3, ProjectionMode::kFixed},
-                                        {kWidth, ProjectionMode::kNone}};
+const std::vector<Variant> kVariants = {{3, ProjectionMode::kFixed, 1},
+                                        {kWidth, ProjectionMode::kNone, 1},
+                                        {3, ProjectionMode::kFixed, 2},
+                                        {kWidth, ProjectionMode::kNone, 2}};
 
 std::string variant_name(const Variant& v) {
-  return "BM_PpoUpdate_" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k);
+  return "BM_PpoUpdate_" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k) +
+         "/threads:" + std::to_string(v.threads);
 }
 
 // A minibatch of real Breakout observations (uniform-random play); the rest of the batch is
@@ -79,6 +86,7 @@ void bm_ppo_update(benchmark::State& state, Variant v) {
   c.network.projection = v.mode;
   c.network.k = v.k;
   orthorl::rl::PpoAgent agent(c, 1);
+  const orthorl::GemmThreadsScope threads(v.threads);
   const orthorl::rl::PpoBatch batch = breakout_batch();
   for (int i = 0; i < 2; ++i) agent.update(batch);  // warm-up: the tape reaches its size
   for (auto _ : state) {
@@ -104,15 +112,16 @@ int main(int argc, char** argv) {
   // Summary from the medians of this run: time, FLOPs, floor at peak, ratio to the floor.
   std::FILE* out = reporter.summary_stream();
   const double peak = orthorl::bench::report_fma_peak(reporter);
-  std::fprintf(out, "%-12s %9s %8s %8s %9s %8s\n", "variant", "update ms", "GFLOP", "GFLOP/s",
-               "floor ms", "x floor");
+  std::fprintf(out, "%-20s %9s %8s %8s %9s %8s %12s\n", "variant", "update ms", "GFLOP",
+               "GFLOP/s", "floor ms", "x floor", "vs 1 thread");
   for (const Variant& v : kVariants) {
     const double sec = reporter.seconds(variant_name(v));
     if (std::isnan(sec)) continue;  // filtered out
     const double flops = ppo_update_flops(v.k, v.mode), floor = flops / peak;
-    std::fprintf(out, "%-12s %9.2f %8.3f %8.1f %9.2f %7.2fx\n",
+    const double one = reporter.seconds(variant_name({v.k, v.mode, 1}));
+    std::fprintf(out, "%-20s %9.2f %8.3f %8.1f %9.2f %7.2fx %11.2fx\n",
                  variant_name(v).substr(std::string("BM_PpoUpdate_").size()).c_str(), sec * 1e3,
-                 flops * 1e-9, flops / sec * 1e-9, floor * 1e3, sec / floor);
+                 flops * 1e-9, flops / sec * 1e-9, floor * 1e3, sec / floor, one / sec);
   }
   return 0;
 }
