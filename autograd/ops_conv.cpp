@@ -1,11 +1,29 @@
-// 2-D convolution by im2col of the whole batch and one GEMM per product.
+// 2-D convolution, two ways with one contract.
 // Shapes: x (N, C, H, W), w (O, C, KH, KW), bias (O), y (N, O, OH, OW),
-// P = OH OW output positions, K = C KH KW patch length, R = N P patch rows (sample, position).
-// aux holds the patches (R, K); index the input element of each (position, patch entry), -1 for
-// padding; scratch holds y with positions as rows, yt (R, O), and in the backward dyt (R, O), the
-// patches' gradient (R, K) and one partial weight and bias gradient (O K + O) per sample chunk.
+// P = OH OW output positions, K = C KH KW patch length (taps), R = N P patch rows.
+//
+// Direct (float, stride 1, no padding, output rows of 8 pixels, x without gradient: the MinAtar
+// encoder's 10 x 10 images and 3 x 3 kernel in an agent): one AVX2 vector is one output row, so
+// y and dW are summed in registers straight from x and dy, with no patch matrix and no packing.
+// aux holds w packed per block of filters; scratch, per sample chunk, the 8 lanes of every
+// partial dW and dbias (O K + O vectors).
+//
+// GEMM (every other case): im2col of the whole batch and one product per GEMM. aux holds the
+// patches (R, K); index the input element of each (position, tap), -1 for padding; scratch
+// holds yt (R, O) (y with positions as rows), and in the backward dyt (R, O), the patches'
+// gradient (R, K) and one partial dW and dbias (O K + O) per sample chunk.
+//
+// Both sum dW and dbias per sample chunk and add the chunks in order; the chunks depend on the
+// shapes alone, so the bits do not depend on the thread count.
+#include <type_traits>
+
 #include "autograd/ops.hpp"
 #include "tensor/gemm.hpp"
+
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#define ORTHORL_CONV_DIRECT 1
+#endif
 
 namespace orthorl::autograd {
 
@@ -50,6 +68,167 @@ Eigen::Map<const MatrixRM<T>> cmap(const T* data, int64_t rows, int64_t cols) {
   return Eigen::Map<const MatrixRM<T>>(data, rows, cols);
 }
 
+#if ORTHORL_CONV_DIRECT
+
+constexpr int kLanes = 8;  // floats of an AVX2 vector: the pixels of one output row
+
+bool direct_fits(const ConvGeom& g) { return g.stride == 1 && g.pad == 0 && g.ow == kLanes; }
+
+constexpr int kFb = 4;      // filters per register block, forward and dW
+constexpr int kRows = 2;    // output rows per forward block: 8 accumulators, 4 + 2 loads a tap
+constexpr int kDwFb = 2;    // filters per dW block
+constexpr int kTaps = 6;    // taps per dW block: 12 accumulators, 2 + 6 loads a row
+constexpr int kGroup = 4;   // samples a dW block runs over before its accumulators go back
+
+template <int V>
+using Const = std::integral_constant<int, V>;
+
+// f(Const<FB>, o0) for blocks of kFb filters from o0, then one block of the rest.
+template <typename F>
+void for_each_filter_block(int o, F&& f) {
+  int o0 = 0;
+  for (; o0 + kFb <= o; o0 += kFb) f(Const<kFb>{}, o0);
+  if (o - o0 == 1) f(Const<1>{}, o0);
+  if (o - o0 == 2) f(Const<2>{}, o0);
+  if (o - o0 == 3) f(Const<3>{}, o0);
+}
+
+// w (O, K) packed per block of kFb filters as (K, FB): wp[o0 K + tap FB + f] = w[o0 + f][tap].
+void pack_filters(const ConvGeom& g, const float* w, float* wp) {
+  const int kk = g.k();
+  for_each_filter_block(g.o, [&](auto fb, int o0) {
+    for (int tap = 0; tap < kk; ++tap)
+      for (int f = 0; f < fb(); ++f) wp[o0 * kk + tap * fb() + f] = w[(o0 + f) * kk + tap];
+  });
+}
+
+// Rows [oy, oy + RB) of one sample's y, filters [o0, o0 + FB): RB x FB vectors of 8 pixels start
+// at the bias and add w[f][tap] x[row + tap] over the taps in order (tap_at: offsets into x).
+template <int FB, int RB>
+void direct_forward(const ConvGeom& g, const float* xs, const float* wp, const float* bias,
+                    const int* tap_at, float* ys, int o0, int oy) {
+  const int kk = g.k();
+  const float* wb = wp + o0 * kk;
+  __m256 acc[RB][FB];
+  for (int r = 0; r < RB; ++r)
+    for (int f = 0; f < FB; ++f) acc[r][f] = _mm256_set1_ps(bias[o0 + f]);
+  const float* x0 = xs + oy * g.w;
+  for (int tap = 0; tap < kk; ++tap, wb += FB) {
+    __m256 xv[RB];
+    for (int r = 0; r < RB; ++r) xv[r] = _mm256_loadu_ps(x0 + tap_at[tap] + r * g.w);
+    for (int f = 0; f < FB; ++f) {
+      const __m256 wv = _mm256_broadcast_ss(wb + f);
+      for (int r = 0; r < RB; ++r) acc[r][f] = _mm256_fmadd_ps(wv, xv[r], acc[r][f]);
+    }
+  }
+  for (int r = 0; r < RB; ++r)
+    for (int f = 0; f < FB; ++f)
+      _mm256_storeu_ps(ys + ((o0 + f) * g.oh + oy + r) * kLanes, acc[r][f]);
+}
+
+// One sample's y: every filter block over the rows in pairs, then the last row if odd.
+void direct_forward_sample(const ConvGeom& g, const float* xs, const float* wp, const float* bias,
+                           const int* tap_at, float* ys) {
+  for_each_filter_block(g.o, [&](auto fb, int o0) {
+    int oy = 0;
+    for (; oy + kRows <= g.oh; oy += kRows)
+      direct_forward<fb(), kRows>(g, xs, wp, bias, tap_at, ys, o0, oy);
+    if (oy < g.oh) direct_forward<fb(), 1>(g, xs, wp, bias, tap_at, ys, o0, oy);
+  });
+}
+
+// dW lanes of samples [s0, s1) (consecutive dy and x), filters [o0, o0 + FB), taps
+// [t0, t0 + TB): lanes[f][t] += dy[s][f][row] x[s][row + tap] over the samples, then the rows.
+template <int FB, int TB>
+void direct_weight_grad(const ConvGeom& g, const float* dy, const float* x, const int* tap_at,
+                        int count, int o0, int t0, float* lanes) {
+  const int kk = g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();
+  __m256 acc[FB][TB];
+  for (int f = 0; f < FB; ++f)
+    for (int t = 0; t < TB; ++t)
+      acc[f][t] = _mm256_loadu_ps(lanes + (int64_t(o0 + f) * kk + t0 + t) * kLanes);
+  for (int s = 0; s < count; ++s) {
+    const float* dys = dy + int64_t(s) * op + o0 * g.oh * kLanes;
+    const float* xs[TB];
+    for (int t = 0; t < TB; ++t) xs[t] = x + int64_t(s) * chw + tap_at[t0 + t];
+    for (int oy = 0; oy < g.oh; ++oy) {
+      __m256 d[FB];
+      for (int f = 0; f < FB; ++f) d[f] = _mm256_loadu_ps(dys + (f * g.oh + oy) * kLanes);
+      for (int t = 0; t < TB; ++t) {
+        __m256 xv = _mm256_loadu_ps(xs[t] + oy * g.w);
+        // Kept in a register: folded into each FMA as a memory operand, x would be loaded FB
+        // times, and the loads, not the FMAs, would bound the loop.
+        __asm__("" : "+x"(xv));
+        for (int f = 0; f < FB; ++f) acc[f][t] = _mm256_fmadd_ps(d[f], xv, acc[f][t]);
+      }
+    }
+  }
+  for (int f = 0; f < FB; ++f)
+    for (int t = 0; t < TB; ++t)
+      _mm256_storeu_ps(lanes + (int64_t(o0 + f) * kk + t0 + t) * kLanes, acc[f][t]);
+}
+
+// dW lanes of up to kGroup consecutive samples: blocks of kDwFb filters x kTaps taps, then the
+// remaining taps one at a time, then the last filter if O is odd.
+void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* x,
+                              const int* tap_at, int count, float* lanes) {
+  const int kk = g.k(), fb_end = g.o / kDwFb * kDwFb, tb_end = kk / kTaps * kTaps;
+  for (int o0 = 0; o0 < fb_end; o0 += kDwFb) {
+    for (int t0 = 0; t0 < tb_end; t0 += kTaps)
+      direct_weight_grad<kDwFb, kTaps>(g, dy, x, tap_at, count, o0, t0, lanes);
+    for (int t0 = tb_end; t0 < kk; ++t0)
+      direct_weight_grad<kDwFb, 1>(g, dy, x, tap_at, count, o0, t0, lanes);
+  }
+  for (int o0 = fb_end; o0 < g.o; ++o0)
+    for (int t0 = 0; t0 < kk; ++t0) direct_weight_grad<1, 1>(g, dy, x, tap_at, count, o0, t0, lanes);
+}
+
+// The sum of a vector's 8 lanes, in lane order.
+float lane_sum(const float* l) {
+  float s = 0;
+  for (int i = 0; i < kLanes; ++i) s += l[i];
+  return s;
+}
+
+// dW and dbias of the direct path: per chunk, 8 lanes per (filter, tap) and per filter, summed
+// over the chunk's samples and rows; then the lanes in order, and the chunks in order.
+void direct_backward(Tape<float>& t, Node<float>& n) {
+  const Tensor& v = t.value({n.in[0]});
+  const Tensor& k = t.value({n.in[1]});
+  const ConvGeom g{v.dim(0), v.dim(1), v.dim(2), v.dim(3), k.dim(0), n.i[0],
+                   n.i[1],   n.i[2],   n.i[3],   n.i[4],   n.i[5]};
+  const bool dw_wanted = t.requires_grad({n.in[1]}), db_wanted = t.requires_grad({n.in[2]});
+  const int64_t ok = int64_t(g.o) * g.k(), per_chunk = (ok + g.o) * kLanes;
+  const int chw = g.c * g.h * g.w, op = g.o * g.p();
+  n.scratch.resize(Shape{int(g.chunks() * per_chunk)});
+  n.scratch.zero();
+  const int* tap_at = n.index.data();
+  for_each_chunk(g, [&](int s0, int s1) {
+    float* lanes = n.scratch.data() + (s0 / g.chunk_samples()) * per_chunk;
+    for (int s = s0; dw_wanted && s < s1; s += kGroup)
+      direct_weight_grad_group(g, n.grad.data() + int64_t(s) * op, v.data() + int64_t(s) * chw,
+                               tap_at, std::min(kGroup, s1 - s), lanes);
+    for (int s = s0; s < s1; ++s) {
+      const float* dys = n.grad.data() + int64_t(s) * op;
+      for (int f = 0; db_wanted && f < g.o; ++f) {
+        __m256 acc = _mm256_loadu_ps(lanes + (ok + f) * kLanes);
+        for (int oy = 0; oy < g.oh; ++oy)
+          acc = _mm256_add_ps(acc, _mm256_loadu_ps(dys + (f * g.oh + oy) * kLanes));
+        _mm256_storeu_ps(lanes + (ok + f) * kLanes, acc);
+      }
+    }
+  });
+  float* dw = dw_wanted ? t.grad({n.in[1]}).data() : nullptr;
+  float* db = db_wanted ? t.grad({n.in[2]}).data() : nullptr;
+  for (int c = 0; c < g.chunks(); ++c) {
+    const float* lanes = n.scratch.data() + c * per_chunk;
+    for (int64_t e = 0; dw && e < ok; ++e) dw[e] += lane_sum(lanes + e * kLanes);
+    for (int f = 0; db && f < g.o; ++f) db[f] += lane_sum(lanes + (ok + f) * kLanes);
+  }
+}
+
+#endif  // ORTHORL_CONV_DIRECT
+
 }  // namespace
 
 // yt = patches W^T + bias (one product over all R rows), y_n = yt_n^T;  dyt_n = dy_n^T,
@@ -77,6 +256,28 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
   Node<T>& n = t.push("conv2d", {x, w, bias});
   n.i = {g.kh, g.kw, stride, padding, g.oh, g.ow};
   n.value.resize(Shape{g.n, g.o, g.oh, g.ow});
+#if ORTHORL_CONV_DIRECT
+  if constexpr (std::is_same_v<T, float>) {
+    if (direct_fits(g) && !t.requires_grad(x)) {
+      // The offset of every tap into a sample's x, (channel, ky, kx) order; y straight from x.
+      n.index.resize(size_t(g.k()));
+      for (int ch = 0, e = 0; ch < g.c; ++ch)
+        for (int ky = 0; ky < g.kh; ++ky)
+          for (int kx = 0; kx < g.kw; ++kx) n.index[size_t(e++)] = (ch * g.h + ky) * g.w + kx;
+      n.aux.resize(Shape{g.o, g.k()});
+      pack_filters(g, k.data(), n.aux.data());
+      const int chw = g.c * g.h * g.w, op = g.o * g.p();
+      for_each_chunk(g, [&](int s0, int s1) {
+        for (int s = s0; s < s1; ++s)
+          direct_forward_sample(g, v.data() + int64_t(s) * chw, n.aux.data(),
+                                t.value(bias).data(), n.index.data(),
+                                n.value.data() + int64_t(s) * op);
+      });
+      n.backward = direct_backward;
+      return Var{t.size() - 1};
+    }
+  }
+#endif
   n.aux.resize(Shape{int(g.rows()), g.k()});
   n.scratch.resize(Shape{int(g.rows()), g.o});
   const int pk = g.p() * g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();

@@ -115,25 +115,74 @@ TEST_CASE("conv2d over a batch cut into sample chunks equals a direct loop, forw
   CHECK(ew.array().abs().maxCoeff() > 1);
 }
 
+TEST_CASE("float conv2d on 10 x 10 images with a 3 x 3 kernel (the direct path) equals a loop") {
+  // 16 filters (two blocks of 8) over 4 channels (36 taps: blocks of 6), and 13 filters over 3
+  // (27 taps: a 5-filter block and the tap and filter remainders); 1024 samples in 4 chunks.
+  for (auto [o, c] : {std::pair{16, 4}, std::pair{13, 3}}) {
+    CAPTURE(o);
+    const int n = 1024, side = 10, kk = 3, out = 8;
+    Rng rng(62);
+    Tensor x(Shape{n, c, side, side}), w(Shape{o, c, kk, kk}), b(Shape{o}), r(Shape{n, o, out, out});
+    for (Tensor* v : {&x, &w, &b, &r})
+      for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = float(rng.uniform(-1, 1));
+    Tensor dw(w.shape()), db(b.shape());
+    Tape<float> t;
+    Var y = conv2d(t, t.leaf(x), t.leaf(w, &dw), t.leaf(b, &db));
+    t.backward(y, r);
+    Tensor64 ey(r.shape()), ew(w.shape()), eb(b.shape());
+    for (int s = 0; s < n; ++s)
+      for (int f = 0; f < o; ++f)
+        for (int oy = 0; oy < out; ++oy)
+          for (int ox = 0; ox < out; ++ox) {
+            const int64_t at = ((int64_t(s) * o + f) * out + oy) * out + ox;
+            double acc = b[f];
+            for (int ch = 0; ch < c; ++ch)
+              for (int ky = 0; ky < kk; ++ky)
+                for (int kx = 0; kx < kk; ++kx) {
+                  const double xv = x[((int64_t(s) * c + ch) * side + oy + ky) * side + ox + kx];
+                  const int wi = ((f * c + ch) * kk + ky) * kk + kx;
+                  acc += double(w[wi]) * xv;
+                  ew[wi] += double(r[at]) * xv;
+                }
+            ey[at] = acc;
+            eb[f] += r[at];
+          }
+    // Relative to the sums' scale: 36 terms for y, 65,536 for dW and dbias.
+    auto worst = [](const Tensor& a, const Tensor64& e, double scale) {
+      double m = 0;
+      for (int64_t i = 0; i < e.numel(); ++i) m = std::max(m, std::abs(a[i] - e[i]) / scale);
+      return m;
+    };
+    CHECK(worst(t.value(y), ey, c * kk * kk) < 1e-6);
+    CHECK(worst(dw, ew, n * out * out) < 1e-6);
+    CHECK(worst(db, eb, n * out * out) < 1e-6);
+    CHECK(ew.array().abs().maxCoeff() > 10);
+  }
+}
+
 TEST_CASE("conv2d gives the same bits at 1 and 2 threads, forward and backward") {
   const int n = 1024, c = 4, side = 10, o = 16;
   Rng rng(61);
   Tensor x(Shape{n, c, side, side}), w(Shape{o, c, 3, 3}), b(Shape{o}), r(Shape{n, o, 8, 8});
   for (Tensor* v : {&x, &w, &b, &r})
     for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = float(rng.uniform(-1, 1));
-  std::vector<Tensor> out;
-  for (int threads : {1, 2}) {
-    const GemmThreadsScope scope(threads);
-    Tensor dx(x.shape()), dw(w.shape()), db(b.shape());
-    Tape<float> t;
-    Var y = conv2d(t, t.leaf(x, &dx), t.leaf(w, &dw), t.leaf(b, &db));
-    t.backward(y, r);
-    const Tensor* parts[] = {&t.value(y), &dx, &dw, &db};
-    for (const Tensor* v : parts) out.push_back(*v);
-  }
-  for (size_t i = 0; i < 4; ++i) {
-    CAPTURE(i);
-    CHECK(out[i].identical(out[i + 4]));
+  // With a gradient for x (the GEMM path) and without (the direct path on AVX2).
+  for (bool input_grad : {true, false}) {
+    CAPTURE(input_grad);
+    std::vector<Tensor> out;
+    for (int threads : {1, 2}) {
+      const GemmThreadsScope scope(threads);
+      Tensor dx(x.shape()), dw(w.shape()), db(b.shape());
+      Tape<float> t;
+      Var y = conv2d(t, t.leaf(x, input_grad ? &dx : nullptr), t.leaf(w, &dw), t.leaf(b, &db));
+      t.backward(y, r);
+      const Tensor* parts[] = {&t.value(y), &dx, &dw, &db};
+      for (const Tensor* v : parts) out.push_back(*v);
+    }
+    for (size_t i = 0; i < 4; ++i) {
+      CAPTURE(i);
+      CHECK(out[i].identical(out[i + 4]));
+    }
   }
 }
 
