@@ -105,23 +105,28 @@ int main(int argc, char** argv) {
   orthorl::bench::register_fma_peak();
   for (const Variant& v : kVariants)
     benchmark::RegisterBenchmark(variant_name(v).c_str(), bm_ppo_update, v)
-        ->Unit(benchmark::kMillisecond);
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   orthorl::bench::MedianReporter reporter(argc, argv);
   if (!orthorl::bench::run_benchmarks(argc, argv, reporter)) return 1;
 
   // Summary from the medians of this run: time, FLOPs, floor at peak, ratio to the floor.
   std::FILE* out = reporter.summary_stream();
   const double peak = orthorl::bench::report_fma_peak(reporter);
-  std::fprintf(out, "%-20s %9s %8s %8s %9s %8s %12s\n", "variant", "update ms", "GFLOP",
-               "GFLOP/s", "floor ms", "x floor", "vs 1 thread");
+  // CPU time is the calling thread's, so the 2-thread rows compare wall times.
+  std::fprintf(out, "%-20s %8s %8s %8s %8s %9s %8s %17s\n", "variant", "cpu ms", "wall ms",
+               "GFLOP", "GFLOP/s", "floor ms", "x floor", "wall vs 1 thread");
   for (const Variant& v : kVariants) {
     const double sec = reporter.seconds(variant_name(v));
     if (std::isnan(sec)) continue;  // filtered out
     const double flops = ppo_update_flops(v.k, v.mode), floor = flops / peak;
-    const double one = reporter.seconds(variant_name({v.k, v.mode, 1}));
-    std::fprintf(out, "%-20s %9.2f %8.3f %8.1f %9.2f %7.2fx %11.2fx\n",
+    const double wall = reporter.wall_seconds(variant_name(v));
+    const double one = reporter.wall_seconds(variant_name({v.k, v.mode, 1}));
+    // At 1 thread the rate and the floor ratio are of the CPU time, at 2 of the wall time.
+    const double t = v.threads == 1 ? sec : wall;
+    std::fprintf(out, "%-20s %8.2f %8.2f %8.3f %8.1f %9.2f %7.2fx %16.2fx\n",
                  variant_name(v).substr(std::string("BM_PpoUpdate_").size()).c_str(), sec * 1e3,
-                 flops * 1e-9, flops / sec * 1e-9, floor * 1e3, sec / floor, one / sec);
+                 wall * 1e3, flops * 1e-9, flops / t * 1e-9, floor * 1e3, t / floor, one / wall);
   }
   return 0;
 }

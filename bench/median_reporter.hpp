@@ -1,5 +1,5 @@
 // MedianReporter: Google Benchmark's console (or JSON) output, plus each benchmark's median CPU
-// time kept for a summary that the program prints after RunSpecifiedBenchmarks, so that ratios
+// and wall time kept for a summary that the program prints after RunSpecifiedBenchmarks, so that ratios
 // (projection / Linear, measured / peak) come from the medians of one and the same run.
 // Without --benchmark_repetitions a benchmark has no median aggregate: its one run is used.
 #pragma once
@@ -38,11 +38,11 @@ class MedianReporter : public benchmark::BenchmarkReporter {
     inner_->ReportRuns(runs);
     for (const Run& r : runs) {
       const std::string name = r.run_name.str();
-      const double seconds = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
-        median_[name] = seconds;
-      } else if (r.run_type == Run::RT_Iteration && r.repetitions <= 1) {
-        median_[name] = seconds;
+      const double unit = benchmark::GetTimeUnitMultiplier(r.time_unit);
+      if ((r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") ||
+          (r.run_type == Run::RT_Iteration && r.repetitions <= 1)) {
+        median_[name] = r.GetAdjustedCPUTime() / unit;
+        median_wall_[name] = r.GetAdjustedRealTime() / unit;
       }
     }
   }
@@ -55,12 +55,18 @@ class MedianReporter : public benchmark::BenchmarkReporter {
     return it == median_.end() ? std::nan("") : it->second;
   }
 
+  // Median wall-clock seconds per iteration (what a run on several threads gains); NaN likewise.
+  double wall_seconds(const std::string& name) const {
+    const auto it = median_wall_.find(name);
+    return it == median_wall_.end() ? std::nan("") : it->second;
+  }
+
   // Where the summary goes: stdout beside the console table, stderr when stdout holds JSON.
   std::FILE* summary_stream() const { return json_ ? stderr : stdout; }
 
  private:
   std::unique_ptr<benchmark::BenchmarkReporter> inner_;
-  std::map<std::string, double> median_;
+  std::map<std::string, double> median_, median_wall_;
   bool json_ = false;
 };
 
