@@ -2,6 +2,8 @@
 // a panel is kNr columns of op(B) over at most kKc rows of K.
 #include "tensor/gemm.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -352,7 +354,9 @@ thread_local int t_gemm_threads = 1;
 
 }  // namespace
 
-void set_gemm_threads(int threads) { t_gemm_threads = std::max(1, threads); }
+void set_gemm_threads(int threads) {
+  t_gemm_threads = threads > 0 ? threads : omp_get_max_threads();
+}
 int gemm_threads() { return t_gemm_threads; }
 
 int gemm_blocks(int64_t macs) {

@@ -40,7 +40,7 @@ GemmPath gemm_path(int m, int n, int k, bool trans_a);
 const char* gemm_backend();
 
 // The threads the calling thread's large products (and for_each_block) may use; 1 by default
-// and in every OpenMP worker, so a block never forks again.
+// and in every OpenMP worker, so a block never forks again; 0 sets omp_get_max_threads().
 void set_gemm_threads(int threads);
 int gemm_threads();
 // Sets gemm_threads() for a scope, then restores the previous value.

@@ -80,7 +80,10 @@ void for_each_key(C& c, F&& f) {
   f("test_epsilon", c.test_epsilon, "epsilon-random actions during evaluation (discrete)", kPaper);
   f("checkpoint_every_evals", c.checkpoint_every_evals,
     "write checkpoint/ every this many evaluations", kOurs);
-  f("threads", c.threads, "threads that step each vector env (the same bytes at any count)", kOurs);
+  f("threads", c.threads,
+    "threads that step each vector env and share an update's large products (the same bytes at "
+    "any count)",
+    kOurs);
 }
 
 struct NetworkConfig {
