@@ -53,6 +53,8 @@ std::string variant_name(const Variant& v) {
   return "BM_PpoUpdate_" + orthorl::nn::to_string(v.mode) + "/k:" + std::to_string(v.k) +
          "/threads:" + std::to_string(v.threads);
 }
+// The name its results carry: timed in wall-clock time (UseRealTime).
+std::string result_name(const Variant& v) { return variant_name(v) + "/real_time"; }
 
 // A minibatch of real Breakout observations (uniform-random play); the rest of the batch is
 // drawn, since the update's cost does not depend on its values.
@@ -117,11 +119,11 @@ int main(int argc, char** argv) {
   std::fprintf(out, "%-20s %8s %8s %8s %8s %9s %8s %17s\n", "variant", "cpu ms", "wall ms",
                "GFLOP", "GFLOP/s", "floor ms", "x floor", "wall vs 1 thread");
   for (const Variant& v : kVariants) {
-    const double sec = reporter.seconds(variant_name(v));
+    const double sec = reporter.seconds(result_name(v));
     if (std::isnan(sec)) continue;  // filtered out
     const double flops = ppo_update_flops(v.k, v.mode), floor = flops / peak;
-    const double wall = reporter.wall_seconds(variant_name(v));
-    const double one = reporter.wall_seconds(variant_name({v.k, v.mode, 1}));
+    const double wall = reporter.wall_seconds(result_name(v));
+    const double one = reporter.wall_seconds(result_name({v.k, v.mode, 1}));
     // At 1 thread the rate and the floor ratio are of the CPU time, at 2 of the wall time.
     const double t = v.threads == 1 ? sec : wall;
     std::fprintf(out, "%-20s %8.2f %8.2f %8.3f %8.1f %9.2f %7.2fx %16.2fx\n",
