@@ -90,4 +90,13 @@ template <typename T> Var mse(Tape<T>& t, Var pred, Var target);  // mean (pred 
 template <typename T> Var huber(Tape<T>& t, Var pred, Var target, double delta = 1.0);
 template <typename T> Var entropy(Tape<T>& t, Var logits);  // per row -sum_j p_j log p_j, (N,1)
 
+// ---- distributions (ops_distribution.cpp) ----
+// The diagonal Gaussian N(mean, diag(e^{2 log_std})) of a continuous policy, fused: one node
+// each. mean (M,A); log_std (1,A) or (A), shared by every row; x (M,A) a constant (the sample).
+// y_i = sum_j -0.5 u_ij^2 - log_std_j - 0.5 log 2 pi, u_ij = (x_ij - mean_ij) e^{-log_std_j}; (M,1)
+template <typename T>
+Var gaussian_log_prob(Tape<T>& t, Var mean, Var log_std, const TensorT<T>& x);
+// y = sum_j log_std_j + 0.5 A (1 + log 2 pi), the entropy of every row; (1)
+template <typename T> Var gaussian_entropy(Tape<T>& t, Var log_std);
+
 }  // namespace orthorl::autograd

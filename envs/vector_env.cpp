@@ -37,6 +37,7 @@ VectorEnv::VectorEnv(int n, const Factory& make_env, int num_threads,
   rewards_.assign(n, 0.0);
   terminated_.assign(n, 0);
   truncated_.assign(n, 0);
+  unstable_.assign(n, 0);
   running_return_.assign(n, 0.0);
   episode_return_.assign(n, 0.0);
   running_length_.assign(n, 0);
@@ -54,6 +55,7 @@ void VectorEnv::reset(uint64_t seed) {
   std::fill(rewards_.begin(), rewards_.end(), 0.0);
   std::fill(terminated_.begin(), terminated_.end(), 0);
   std::fill(truncated_.begin(), truncated_.end(), 0);
+  std::fill(unstable_.begin(), unstable_.end(), 0);
   std::fill(running_return_.begin(), running_return_.end(), 0.0);
   std::fill(running_length_.begin(), running_length_.end(), 0);
   std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
@@ -138,6 +140,7 @@ void VectorEnv::step_copy(int i, ActionView action) {
     rewards_[i] = r.reward;
     terminated_[i] = r.terminated;
     truncated_[i] = r.truncated;
+    unstable_[i] = r.unstable;
     running_return_[i] += r.reward;
     running_length_[i] += 1;
     if (r.done()) {

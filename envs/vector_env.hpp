@@ -77,6 +77,9 @@ class VectorEnv {
   std::span<const double> rewards() const { return rewards_; }         // (N)
   std::span<const uint8_t> terminated() const { return terminated_; }  // (N), 0/1
   std::span<const uint8_t> truncated() const { return truncated_; }    // (N), 0/1
+  // (N), 0/1: the last step's StepResult::unstable (truncated too; final_obs() row i is then the
+  // observation before the step, not a successor). Not checkpointed: read it after each step.
+  std::span<const uint8_t> unstable() const { return unstable_; }
   bool done(int i) const { return terminated_[i] || truncated_[i]; }
   std::span<const double> episode_return() const { return episode_return_; }  // (N)
   std::span<const int> episode_length() const { return episode_length_; }     // (N)
@@ -104,7 +107,7 @@ class VectorEnv {
   bool started_ = false;
   std::vector<float> obs_, final_obs_;
   std::vector<double> rewards_;
-  std::vector<uint8_t> terminated_, truncated_;
+  std::vector<uint8_t> terminated_, truncated_, unstable_;
   std::vector<double> running_return_, episode_return_;  // running: the episode under way
   std::vector<int> running_length_, episode_length_;
   std::vector<std::exception_ptr> errors_;  // a copy's exception, rethrown after the loop

@@ -7,6 +7,20 @@
 // mode (argmax of the logits); logging, checkpoints and resume are the run's (rl/core/run.hpp).
 // A checkpoint falls between iterations, so no rollout is ever saved half-way.
 //
+// Box actions (MuJoCo): the same agent with a Gaussian policy, as the paper's Table "Brax MuJoCo
+// (PPO) hyperparameters" and CleanRL's ppo_continuous_action.py run it. The actor head gives the
+// means (R, A) and holds a state-independent log_std (1, A), initialised at log_std_init; a
+// sample a = mean + e^log_std eps (eps ~ N(0, 1), one per element from the agent's stream) is
+// stored unclipped with its log-probability, and the env gets a clipped to the Box's bounds.
+// Evaluation takes the mean, clipped. With norm_obs every observation the policy acts on
+// first merges into a running normaliser (rl/agents/obs_normalizer.hpp), then reaches the
+// network normalised; the rollout stores it normalised, so the update sees what the policy saw;
+// final and evaluation observations are normalised without merging. Rewards are multiplied by
+// reward_scaling (Brax's constant scaling). A step on which the simulation went unstable
+// (StepResult::unstable: truncated, the observation the one before the step) is dropped from
+// GAE (rl/agents/returns.hpp), its advantage 0 and left out of the advantage normalisation, and
+// counted.
+//
 // Differences from CleanRL, on purpose:
 // - A truncated episode bootstraps from V of its final observation (rl/agents/returns.hpp);
 //   CleanRL treats truncation as termination.
@@ -18,7 +32,8 @@
 // Metrics columns of its own: train_return_mean and train_episodes (training episodes finished
 // since the previous row); pg_loss, value_loss, entropy, approx_kl ((ratio - 1) - log ratio) and
 // clip_fraction (|ratio - 1| > clip_coef) as means over the minibatch updates since the previous
-// row; lr (now).
+// row; lr (now). Box actions add unstable_steps (dropped steps since the previous row) and
+// action_std (the mean of e^log_std, now).
 #pragma once
 
 #include <cstdint>
@@ -27,6 +42,7 @@
 
 #include "envs/vector_env.hpp"
 #include "nn/optim.hpp"
+#include "rl/agents/obs_normalizer.hpp"
 #include "rl/agents/ppo_config.hpp"
 #include "rl/core/agent.hpp"
 #include "rl/core/network.hpp"
@@ -37,7 +53,8 @@ namespace orthorl::rl {
 // One minibatch of a rollout. M = minibatch rows, O = observation size.
 struct PpoBatch {
   Tensor obs;               // (M, O)
-  std::vector<int> action;  // (M)
+  std::vector<int> action;  // (M) Discrete actions
+  Tensor box_action;        // (M, A) Box actions: the unclipped samples
   Tensor logprob;           // (M, 1) log pi_old(a | s)
   Tensor advantage;         // (M, 1) as the loss uses it (normalised when norm_adv)
   Tensor value;             // (M, 1) V_old(s)
@@ -60,6 +77,14 @@ PpoLoss ppo_loss(Tape<T>& t, Var logits, Var values, const TensorT<T>& old_logpr
                  const TensorT<T>& advantage, const TensorT<T>& old_value, const TensorT<T>& ret,
                  std::span<const int> action, const PpoConfig& c);
 
+// The same objective for a Gaussian policy N(mean, diag(e^{2 log_std})) over Box actions: the
+// log-probabilities of the unclipped samples action (M, A), and its entropy (the same for every
+// row), from means (M, A) and log_std (1, A).
+template <typename T>
+PpoLoss ppo_loss(Tape<T>& t, Var mean, Var log_std, Var values, const TensorT<T>& old_logprob,
+                 const TensorT<T>& advantage, const TensorT<T>& old_value, const TensorT<T>& ret,
+                 const TensorT<T>& action, const PpoConfig& c);
+
 class PpoAgent : public Agent {
  public:
   PpoAgent(const PpoExperiment& c, uint64_t seed);
@@ -79,22 +104,29 @@ class PpoAgent : public Agent {
 
   int64_t minibatch_rows() const { return rows_ / c_.algo.num_minibatches; }
   int obs_size() const { return obs_size_; }
-  int num_actions() const { return num_actions_; }
+  int num_actions() const { return num_actions_; }  // |A| logits, or the Box's A means
+  bool continuous() const { return continuous_; }   // a Box action space: the Gaussian policy
+  envs::VectorEnv& training_envs() { return envs_; }  // for tests and tools
 
  private:
   void rollout();
+  void observe(std::span<const float> obs, bool merge);
   void advantages();
   void gather_minibatch(std::span<const int> rows);
-  // The network on observations (R, O): logits (R, A), values (R, 1) and the features.
+  // The network on observations (R, O): logits (R, A) or the Gaussian's means (R, A) and its
+  // log_std (1, A), values (R, 1) and the features.
   struct Outputs {
     BottleneckNet::Features features;
-    Var logits, values;
+    Var logits, values, log_std;
   };
   Outputs policy(Tape<float>& t, const Tensor& obs);
+  void sample_actions(const Outputs& out, int64_t row0);
 
   const PpoExperiment c_;
   envs::VectorEnv envs_;
+  const bool continuous_;
   const int obs_size_, num_actions_;
+  std::vector<float> action_low_, action_high_;  // (A) Box bounds
   const int64_t rows_;         // T N, one rollout
   const int64_t iterations_;   // of the whole run, for the lr schedule
   Rng init_rng_, projection_rng_, rng_;
@@ -106,10 +138,13 @@ class PpoAgent : public Agent {
   // allocates nothing.
   Tensor obs_;                          // (T N, O)
   std::vector<int> actions_;            // (T N)
+  Tensor box_actions_;                  // (T N, A) unclipped samples
   std::vector<float> logprobs_, values_, rewards_, final_values_, advantages_;
-  std::vector<uint8_t> terminated_, truncated_;
+  std::vector<uint8_t> terminated_, truncated_, dropped_;
   Tape<float> tape_, act_tape_, eval_tape_;
-  Tensor step_obs_, truncated_obs_;
+  Tensor step_obs_, truncated_obs_, step_sample_, eval_obs_;
+  std::vector<float> step_box_;  // (N A) the clipped actions the envs get
+  ObsNormalizer obs_norm_;
   std::vector<int> truncated_rows_, order_;
   std::vector<double> probs_;
   PpoBatch batch_;
@@ -118,7 +153,7 @@ class PpoAgent : public Agent {
   int64_t env_steps_ = 0, iteration_ = 0;
   double train_return_sum_ = 0, pg_sum_ = 0, value_sum_ = 0, entropy_sum_ = 0, kl_sum_ = 0,
          clip_sum_ = 0;
-  int64_t train_episodes_ = 0, updates_ = 0;
+  int64_t train_episodes_ = 0, updates_ = 0, unstable_steps_ = 0;
 };
 
 // A PPO run: validates the config, prepares the run directory and trains (rl/core/run.hpp).

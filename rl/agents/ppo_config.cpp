@@ -1,7 +1,9 @@
 #include "rl/agents/ppo_config.hpp"
 
+#include <cmath>
 #include <string>
 
+#include "envs/registry.hpp"
 #include "rl/core/run_writer.hpp"
 
 namespace orthorl::rl {
@@ -21,17 +23,79 @@ PpoExperiment ppo_defaults(const std::string& env) {
   return c;
 }
 
+PpoExperiment ppo_mujoco_defaults(const std::string& env) {
+  PpoExperiment c;
+  // The table's algorithm column for HalfCheetah. Hopper and Walker2d are not in the table
+  // (its tasks are Reacher, Pusher, HalfCheetah and Humanoid): they take HalfCheetah's column,
+  // whose action repeat (1) and episode length (1000, the v4 time limit) are theirs too.
+  PpoConfig& a = c.algo;
+  a.num_steps = 20;
+  a.update_epochs = 8;
+  a.num_minibatches = 32;
+  a.gamma = 0.95;
+  a.gae_lambda = 0.95;
+  a.clip_coef = 0.3;
+  a.ent_coef = 1e-3;
+  a.vf_coef = 0.5;
+  a.max_grad_norm = 0.5;
+  a.lr = 3e-4;
+  a.anneal_lr = true;
+  a.reward_scaling = 1.0;
+  a.norm_obs = true;
+  a.log_std_init = 0.0;
+  // The table's network: a Linear encoder 256 wide with a last dim of 256 (two layers), the
+  // actor and the critic 128 wide with 2 layers each, tanh; k = 14 is the paper's recovering k
+  // for HalfCheetah (its Table "Bottleneck dimensions used for the representative learning
+  // curves"). CleanRL's orthogonal init where the table is silent (the gains of PpoConfig).
+  c.network.encoder_layers = 2;
+  c.network.encoder_width = 256;
+  c.network.head_hidden_layers = 2;
+  c.network.head_width = 128;
+  c.network.activation = nn::Activation::kTanh;
+  c.network.init = nn::Init::kOrthogonal;
+  c.network.k = 14;
+  // The run, scaled down. The table's 2048 envs x 20 steps (40,960 rows per update) and 5e7
+  // steps fill an accelerator; here 64 envs x 20 steps keep its 32 minibatches (of 40 rows)
+  // and 8 epochs, so every sample is still used 8 times, and a vector step of 64 MuJoCo envs is
+  // heavy enough to run on 2 threads. The budget is CleanRL's ppo_continuous_action.py anchor,
+  // 1M steps. 20 evaluations of 8 deterministic episodes of up to 1000 steps cost a sixth of
+  // the training steps in env steps, where 100 of 128 would cost twelve times the training.
+  c.run.env = env;
+  c.run.num_envs = 64;
+  c.run.total_timesteps = 1'000'000;
+  c.run.test_envs = 8;
+  c.run.num_evals = 20;
+  return c;
+}
+
 namespace {
 void require(bool ok, const std::string& what) {
   if (!ok) throw InputError("config: " + what);
 }
 std::string num(double v) { return format_number(v); }
+
+// PPO acts on a Discrete action space (a categorical policy) or on a Box one with finite bounds
+// (a Gaussian policy whose samples are clipped to them); evaluation's epsilon-random actions
+// exist for Discrete actions only.
+void require_runnable_actions(const RunConfig& c) {
+  const envs::Space actions =
+      envs::make(c.env, envs::EnvOptions::parse(c.env_option_list()))->action_space();
+  if (actions.kind == envs::Space::Kind::kDiscrete) return;
+  for (size_t j = 0; j < actions.low.size(); ++j)
+    require(std::isfinite(actions.low[j]) && std::isfinite(actions.high[j]),
+            "env " + c.env + " has " + actions.str() + " actions with bounds " +
+                actions.bounds_str() + "; this PPO needs a Discrete action space or a Box with "
+                "finite bounds (its Gaussian samples are clipped to them)");
+  require(c.test_epsilon == 0,
+          "test_epsilon = " + num(c.test_epsilon) + " with the " + actions.str() + " actions of " +
+              c.env + "; accepted: 0 (epsilon-random evaluation actions are Discrete only)");
+}
 }  // namespace
 
 void validate(const PpoExperiment& e) {
   validate(e.run);
   validate(e.network);
-  require_discrete_actions(e.run, "this PPO");
+  require_runnable_actions(e.run);
   const PpoConfig& c = e.algo;
   require(c.num_steps >= 1 && c.update_epochs >= 1 && c.num_minibatches >= 1,
           "num_steps, update_epochs and num_minibatches must be >= 1");
@@ -53,6 +117,11 @@ void validate(const PpoExperiment& e) {
   require(c.adam_eps > 0, "adam_eps must be > 0, got " + num(c.adam_eps));
   require(c.encoder_gain > 0 && c.actor_gain > 0 && c.critic_gain > 0,
           "encoder_gain, actor_gain and critic_gain must be > 0");
+  require(c.obs_clip > 0, "obs_clip must be > 0, got " + num(c.obs_clip));
+  require(c.reward_scaling > 0 && std::isfinite(c.reward_scaling),
+          "reward_scaling must be finite and > 0, got " + num(c.reward_scaling));
+  require(std::isfinite(c.log_std_init),
+          "log_std_init must be finite, got " + num(c.log_std_init));
 }
 
 std::vector<std::string> learning_warnings(const PpoExperiment& e) {

@@ -2,6 +2,9 @@
 // hyperparameters" (Appendix A). Where the table is silent, CleanRL's ppo_atari.py chooses:
 // advantage normalisation per minibatch, the clipped value loss, Adam eps 1e-5, and orthogonal
 // init with gains sqrt(2) (conv and encoder), 0.01 (actor) and 1 (critic), biases zero.
+// The keys of continuous control (norm_obs, obs_clip, reward_scaling, log_std_init) default to
+// what leaves a discrete run as it was; the MuJoCo presets set them from the paper's Table
+// "Brax MuJoCo (PPO) hyperparameters" (rl/experiments/presets.cpp).
 // The run and network parts are rl/core/config.hpp's; together they are a PpoExperiment, whose
 // defaults (ppo_defaults) are the preset minatar-ppo.
 #pragma once
@@ -33,6 +36,10 @@ struct PpoConfig {
   double encoder_gain = 1.4142135623730951;  // sqrt(2)
   double actor_gain = 0.01;
   double critic_gain = 1.0;
+  bool norm_obs = false;
+  double obs_clip = 10.0;
+  double reward_scaling = 1.0;
+  double log_std_init = 0.0;
 };
 
 // Every key with one line on what it means and where its default comes from
@@ -61,6 +68,13 @@ void for_each_key(C& c, F&& f) {
     kCleanRL);
   f("actor_gain", c.actor_gain, "orthogonal init gain of the actor head", kCleanRL);
   f("critic_gain", c.critic_gain, "orthogonal init gain of the critic head", kCleanRL);
+  f("norm_obs", c.norm_obs,
+    "running observation normalisation (rl/agents/obs_normalizer.hpp; on in the MuJoCo "
+    "presets, as the paper's table), checkpointed", kOurs);
+  f("obs_clip", c.obs_clip, "normalised observations are clipped to [-this, this]", kCleanRL);
+  f("reward_scaling", c.reward_scaling, "rewards are multiplied by this before GAE", kPaper);
+  f("log_std_init", c.log_std_init,
+    "Box actions: the Gaussian policy's state-independent log-std starts here", kPaper);
 }
 inline void to_json(nlohmann::json& j, const PpoConfig& c) { keys_to_json(j, c); }
 inline void from_json(const nlohmann::json& j, PpoConfig& c) { keys_from_json(j, c); }
@@ -71,6 +85,11 @@ using PpoExperiment = ExperimentConfig<PpoConfig>;
 // minimal action set: env_options empty): 64 envs, 10M steps, 128 test envs, 100 evaluations;
 // conv 16 3x3, D = 256, orthogonal init.
 PpoExperiment ppo_defaults(const std::string& env = "Breakout-MinAtar");
+
+// The paper's Table "Brax MuJoCo (PPO) hyperparameters", HalfCheetah's column, for a MuJoCo task
+// (HalfCheetah-v4, Hopper-v4, Walker2d-v4), scaled to a 2-core CPU; the values and why in
+// ppo_config.cpp.
+PpoExperiment ppo_mujoco_defaults(const std::string& env = "HalfCheetah-v4");
 
 // Range checks of every part; InputError naming the key, its value and what is accepted.
 void validate(const PpoExperiment& c);

@@ -13,9 +13,11 @@ void check_sizes(const RolloutValues& in, int steps, int envs, std::span<float> 
   const size_t tn = size_t(steps) * size_t(envs);
   ORTHORL_CHECK(in.rewards.size() == tn && in.final_values.size() == tn &&
                     in.terminated.size() == tn && in.truncated.size() == tn &&
-                    out.size() == tn && in.values.size() == tn + size_t(envs),
+                    out.size() == tn && in.values.size() == tn + size_t(envs) &&
+                    (in.dropped.empty() || in.dropped.size() == tn),
                 std::string(op) + ": arrays for T = " + std::to_string(steps) + ", N = " +
-                    std::to_string(envs) + " must hold T N elements, values (T + 1) N");
+                    std::to_string(envs) +
+                    " must hold T N elements (dropped T N or none), values (T + 1) N");
 }
 
 // v'_t of the file's legend: the value of s_{t+1} after step t (at = t N + i).
@@ -37,6 +39,7 @@ void gae(const RolloutValues& in, int steps, int envs, double gamma, double lamb
       const float delta = in.rewards[at] + g * next_value(in, at, envs) - in.values[at];
       const bool done = in.terminated[at] || in.truncated[at];
       next_advantage = delta + (done ? 0.0f : gl * next_advantage);
+      if (!in.dropped.empty() && in.dropped[at]) next_advantage = 0;
       advantages[at] = next_advantage;
     }
   }

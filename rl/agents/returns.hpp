@@ -10,7 +10,9 @@
 //                     observation, which the vector env has already replaced by a reset),
 //   values(t+1, i)    otherwise (row T of values is v of the observation after the rollout).
 // Call it v'_t. Both recursions stop at the end of an episode (done = terminated or truncated)
-// and at the end of the rollout.
+// and at the end of the rollout. A dropped step (MuJoCo's unstable simulation: its transition
+// is none of the MDP's) is an episode end whose advantage is 0, so nothing of it reaches the
+// steps before; gae only.
 #pragma once
 
 #include <cstdint>
@@ -24,11 +26,12 @@ struct RolloutValues {
   std::span<const float> final_values;  // (T, N), read only where truncated
   std::span<const uint8_t> terminated;  // (T, N), 0/1
   std::span<const uint8_t> truncated;   // (T, N), 0/1
+  std::span<const uint8_t> dropped = {};  // (T, N), 0/1, or empty: no step dropped
 };
 
 // Generalized advantage estimation (Schulman et al. 2016, eq. 11-16), into advantages (T, N):
 //   delta_t = r_t + gamma v'_t - v(s_t)
-//   A_t     = delta_t + gamma lambda (1 - done_t) A_{t+1},   A_T = 0.
+//   A_t     = delta_t + gamma lambda (1 - done_t) A_{t+1},   A_T = 0;  A_t = 0 where dropped.
 // The return target is A_t + v(s_t). Throws std::invalid_argument for arrays of other sizes.
 void gae(const RolloutValues& in, int steps, int envs, double gamma, double lambda,
          std::span<float> advantages);

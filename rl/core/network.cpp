@@ -33,7 +33,11 @@ BottleneckNet::BottleneckNet(const envs::Space& observation_space, const Network
     std::vector<int> widths = {k};
     for (int i = 0; i < c.head_hidden_layers; ++i) widths.push_back(c.head_width);
     widths.push_back(spec.outputs);
-    heads.push_back({spec.name, nn::MLP(widths, c.activation, c.init, init_rng, spec.gain)});
+    heads.push_back({spec.name, nn::MLP(widths, c.activation, c.init, init_rng, spec.gain), {}});
+    if (spec.log_std) {
+      heads.back().log_std = nn::Param("log_std", Shape{1, spec.outputs});
+      heads.back().log_std->value.fill(float(*spec.log_std));
+    }
   }
 }
 

@@ -6,6 +6,8 @@
 //                              same MLP from F (H-K+1) (W-K+1) to D
 //   projection  h = B^T z      OrthoProjection(D, k); the identity for the baseline (k = D)
 //   heads       y_i = head_i(h)  Linear(k, n_i), or with hidden layers Linear(k, W) act ...
+//               a Gaussian head also holds a state-independent log_std (1, n_i): the policy is
+//               N(y_i, diag(e^{2 log_std}))
 // Only h reaches the heads. DQN has one head (Q, n = |A|); an actor-critic has two.
 // Shapes: obs (N, O) with O = H W C for images, z (N, D), h (N, k), y_i (N, n_i).
 // Random streams: init_rng draws the conv's, the encoder's, then each head's weights;
@@ -34,10 +36,12 @@ struct BottleneckNet {
     std::string name;   // its parameters' prefix ("q", "actor", "critic")
     int outputs = 0;    // n_i
     double gain = 1.0;  // of its weights' init (CleanRL's actor 0.01, critic 1)
+    std::optional<double> log_std = std::nullopt;  // a Gaussian head: its log_std's initial value
   };
   struct Head {
     std::string name;
     nn::MLP mlp;
+    std::optional<nn::Param> log_std;  // (1, n_i), Gaussian heads only
   };
 
   std::optional<nn::Conv2d> conv;  // images only
@@ -70,7 +74,10 @@ struct BottleneckNet {
     if (conv) conv->for_each_param(nn::join_name(prefix, "conv"), f);
     encoder.for_each_param(nn::join_name(prefix, "encoder"), f);
     projection.for_each_param(nn::join_name(prefix, "projection"), f);
-    for (Head& head : heads) head.mlp.for_each_param(nn::join_name(prefix, head.name), f);
+    for (Head& head : heads) {
+      head.mlp.for_each_param(nn::join_name(prefix, head.name), f);
+      if (head.log_std) f(nn::join_name(nn::join_name(prefix, head.name), "log_std"), *head.log_std);
+    }
   }
 };
 

@@ -25,6 +25,14 @@ Preset ppo_preset(const char* name, const std::string& env) {
           ppo_defaults(env).to_json()};
 }
 
+Preset ppo_mujoco_preset(const char* name, const std::string& env) {
+  return {name, "ppo",
+          "the paper's Appendix A, Table \"Brax MuJoCo (PPO) hyperparameters\" (HalfCheetah's "
+          "column), 64 envs and 1M steps for a 2-core CPU; CleanRL's ppo_continuous_action.py "
+          "where it is silent",
+          ppo_mujoco_defaults(env).to_json()};
+}
+
 std::vector<AgentEntry>& agents() {
   static std::vector<AgentEntry> table = {
       agent_entry<DqnExperiment, train_dqn, restore_dqn>("dqn"),
@@ -49,6 +57,12 @@ std::vector<Preset>& preset_table() {
       ppo_preset("freeway-ppo", "Freeway-MinAtar"),
       ppo_preset("asterix-ppo", "Asterix-MinAtar"),
       ppo_preset("seaquest-ppo", "Seaquest-MinAtar"),
+      // Continuous PPO on MuJoCo, one preset per task (rl/agents/ppo_config.cpp: the values,
+      // and why the envs and the budget are what they are); mujoco-ppo is HalfCheetah.
+      ppo_mujoco_preset("mujoco-ppo", "HalfCheetah-v4"),
+      ppo_mujoco_preset("halfcheetah-ppo", "HalfCheetah-v4"),
+      ppo_mujoco_preset("hopper-ppo", "Hopper-v4"),
+      ppo_mujoco_preset("walker2d-ppo", "Walker2d-v4"),
   };
   return table;
 }

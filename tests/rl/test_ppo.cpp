@@ -170,6 +170,12 @@ TEST_CASE("minatar-ppo is registered: train, sweep and report find its agent") {
   CHECK(r.config.at("env") == "Freeway-MinAtar");
   CHECK_THROWS_WITH_AS(resolve_config({"minatar-ppo", "", {"num_minibatches=7"}}),
                        doctest::Contains("not divisible by num_minibatches = 7"), InputError);
-  CHECK_THROWS_WITH_AS(resolve_config({"minatar-ppo", "", {"env=Pendulum-v1"}}),
-                       doctest::Contains("discrete action space"), InputError);
+  // Box actions take the Gaussian policy (tests/rl/test_ppo_continuous.cpp), but not
+  // epsilon-random evaluation actions.
+  CHECK(resolve_config({"minatar-ppo", "", {"env=Pendulum-v1"}}).config.at("env") ==
+        "Pendulum-v1");
+  CHECK_THROWS_WITH_AS(
+      resolve_config({"minatar-ppo", "", {"env=Pendulum-v1", "test_epsilon=0.5"}}),
+      doctest::Contains("test_epsilon = 0.5 with the Box(1,) float32 actions of Pendulum-v1"),
+      InputError);
 }

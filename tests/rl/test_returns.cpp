@@ -103,6 +103,26 @@ TEST_CASE("GAE of a hand-computed rollout: termination stops, truncation bootstr
   CHECK(a[1] == doctest::Approx(-4.75));
 }
 
+TEST_CASE("GAE gives a dropped step advantage 0 and nothing of it reaches the steps before") {
+  // The rollout of the test above, truncated at step 1 with a final value of 100, and that step
+  // dropped (an unstable simulation): A_1 = 0 instead of 32, so A_0 = delta_0 = 1 instead of 9.
+  Rollout r{3, 1, {1, 2, 3}, {10, 20, 30, 40}, {0, 100, 0}, {0, 0, 0}, {0, 1, 0}};
+  const std::vector<uint8_t> dropped = {0, 1, 0};
+  RolloutValues in = r.inputs();
+  in.dropped = dropped;
+  std::vector<float> a(3);
+  gae(in, 3, 1, 0.5, 0.5, a);
+  CHECK(a[0] == doctest::Approx(1));
+  CHECK(a[1] == 0);
+  CHECK(a[2] == doctest::Approx(-7));
+  // Without the mask the same rollout gives the truncation's values.
+  CHECK(run_gae(r, 0.5, 0.5)[0] == doctest::Approx(9));
+  // A mask of another size is refused.
+  const std::vector<uint8_t> short_mask = {0, 1};
+  in.dropped = short_mask;
+  CHECK_THROWS_AS(gae(in, 3, 1, 0.5, 0.5, a), std::invalid_argument);
+}
+
 TEST_CASE("GAE equals its definition's discounted sum of TD errors on a random rollout") {
   const int steps = 37, envs = 5;
   Rng rng(7);
