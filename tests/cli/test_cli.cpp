@@ -166,6 +166,11 @@ TEST_CASE("bad input stops with one sentence and status 2") {
   // An env DQN cannot act in is refused before the run directory is made.
   CHECK(run({"train", "--set", "env=Pendulum-v1", "--out", out + "/pendulum"}, log) == 2);
   CHECK(!fs::exists(out + "/pendulum"));
+  // So is a config PPO cannot run: epsilon-random evaluation actions on MuJoCo's Box actions.
+  CHECK(run({"train", "--preset", "halfcheetah-ppo", "--set", "test_epsilon=0.5", "--out",
+             out + "/cheetah"},
+            log) == 2);
+  CHECK(!fs::exists(out + "/cheetah"));
   CHECK(run({"train", "--out", out, "--resume"}, log) == 2);
   CHECK(run({"train", "--steps", "0", "--out", out}, log) == 2);
   CHECK(run({"train", "--steps", "-5", "--out", out}, log) == 2);
@@ -186,6 +191,8 @@ TEST_CASE("bad input stops with one sentence and status 2") {
   CHECK(text.find("the baseline has no bottleneck") != std::string::npos);
   CHECK(text.find("env Pendulum-v1 has Box(1,) float32 actions; DQN needs a discrete action "
                   "space") != std::string::npos);
+  CHECK(text.find("test_epsilon = 0.5 with the Box(6,) float32 actions of HalfCheetah-v4; "
+                  "accepted: 0") != std::string::npos);
 }
 
 TEST_CASE("a run that fails for another reason exits 1 and loses nothing") {
