@@ -8,8 +8,12 @@
 namespace orthorl::rl {
 
 ObsNormalizer::ObsNormalizer(int size, double clip)
-    : size_(size), clip_(clip), mean_(size_t(size), 0.0), var_(size_t(size), 1.0),
-      batch_mean_(size_t(size)), batch_var_(size_t(size)) {
+    : size_(size),
+      clip_(clip),
+      mean_(size_t(size), 0.0),
+      var_(size_t(size), 1.0),
+      batch_mean_(size_t(size)),
+      batch_var_(size_t(size)) {
   if (size < 1 || !(clip > 0))
     throw std::invalid_argument("ObsNormalizer: size " + std::to_string(size) + ", clip " +
                                 std::to_string(clip) + "; expected size >= 1 and clip > 0");

@@ -90,8 +90,8 @@ TEST_CASE("the Gaussian PPO loss gradient matches finite differences") {
   Tensor64 old_logprob(Shape{m, 1});
   {
     autograd::Tape<double> t;
-    const Tensor64& lp = t.value(
-        autograd::gaussian_log_prob(t, t.leaf(mean), t.leaf(log_std), action));
+    const Tensor64& lp =
+        t.value(autograd::gaussian_log_prob(t, t.leaf(mean), t.leaf(log_std), action));
     for (int i = 0; i < m; ++i) old_logprob[i] = lp[i] + (i % 2 ? 0.05 : -0.05);
   }
   const Tensor64 old_value = testing::random_tensor(Shape{m, 1}, 15, -0.1, 0.1);
@@ -103,8 +103,7 @@ TEST_CASE("the Gaussian PPO loss gradient matches finite differences") {
   c.ent_coef = 0.01;
   testing::check_gradient(
       [&](autograd::Tape<double>& t, const std::vector<Var>& in) {
-        return ppo_loss(t, in[0], in[1], in[2], old_logprob, adv, old_value, ret, action, c)
-            .loss;
+        return ppo_loss(t, in[0], in[1], in[2], old_logprob, adv, old_value, ret, action, c).loss;
       },
       {mean, log_std, shifted});
 }
