@@ -172,6 +172,25 @@ TEST_CASE("a MuJoCo checkpoint names its fields and refuses another task's or a 
   CHECK(cheetah->snapshot() == before);
 }
 
+TEST_CASE("a MuJoCo vector env reports a copy's unstable step, ended, with its final observation") {
+  const auto factory = [] { return envs::make("HalfCheetah-v4"); };
+  envs::VectorEnv v(2, factory, 1);
+  v.reset(4);
+  const std::vector<float> zeros(12, 0.0f), before(v.obs().begin() + 17, v.obs().end());
+  dynamic_cast<MujocoEnv&>(v.env(1)).data().qvel[0] = kNaN;
+  v.step(std::span<const float>(zeros));
+  CHECK(v.unstable()[0] == 0);
+  CHECK(v.unstable()[1] == 1);
+  CHECK(v.truncated()[1] == 1);
+  CHECK(v.rewards()[1] == 0);
+  // Its final observation is the one before the step, not the state MuJoCo reset to.
+  CHECK(std::equal(before.begin(), before.end(), v.final_obs().begin() + 17));
+  // The copy was reset; its next step is sound, and the flag is the last step's only.
+  v.step(std::span<const float>(zeros));
+  CHECK(v.unstable()[1] == 0);
+  CHECK(v.done(1) == false);
+}
+
 TEST_CASE("a MuJoCo vector env gives the same bytes on 1 and 2 threads") {
   for (const char* id : kTasks) {
     CAPTURE(id);
