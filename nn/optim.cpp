@@ -8,8 +8,8 @@ namespace orthorl::nn {
 
 template <typename T>
 double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm) {
-  ORTHORL_CHECK(max_norm > 0, "clip_grad_norm: max_norm must be > 0, got " +
-                                  std::to_string(max_norm));
+  ORTHORL_CHECK(max_norm > 0,
+                "clip_grad_norm: max_norm must be > 0, got " + std::to_string(max_norm));
   double sq = 0;
   for (ParamT<T>* p : params)
     if (p->trainable)
@@ -44,15 +44,16 @@ void AdamT<T>::step() {
   const double bc1 = 1.0 - std::pow(cfg.beta1, double(t));
   const double bc2 = 1.0 - std::pow(cfg.beta2, double(t));
   const T b1 = T(cfg.beta1), b2 = T(cfg.beta2), eps = T(cfg.eps);
-  // RAdam's rectification term for this step (rho_t > 5: adaptive; else plain momentum).
+  // RAdam's rectification term for this step (rho_t >= threshold: adaptive; else momentum).
   double rect = 0;
   bool adaptive = true;
   if (cfg.radam) {
     const double rho_inf = 2.0 / (1.0 - cfg.beta2) - 1.0;
     const double rho_t = rho_inf - 2.0 * double(t) * std::pow(cfg.beta2, double(t)) / bc2;
-    adaptive = rho_t > 5.0;
+    adaptive = rho_t >= cfg.radam_threshold;
     if (adaptive)
-      rect = std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf / ((rho_inf - 4) * (rho_inf - 2) * rho_t));
+      rect =
+          std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf / ((rho_inf - 4) * (rho_inf - 2) * rho_t));
   }
   for (size_t i = 0; i < params.size(); ++i) {
     auto g = params[i]->grad.array();
@@ -68,9 +69,12 @@ void AdamT<T>::step() {
       const T sqrt_bc2 = T(std::sqrt(bc2));
       w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
     } else if (adaptive) {
-      const T scale = T(cfg.lr / bc1 * rect * std::sqrt(bc2));
-      w -= scale * mi / (vi.sqrt() + eps);
+      // theta -= lr r_t m_hat / (sqrt(v_hat) + eps)
+      const T step_size = T(cfg.lr * rect / bc1);
+      const T sqrt_bc2 = T(std::sqrt(bc2));
+      w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
     } else {
+      // theta -= lr m_hat
       w -= T(cfg.lr / bc1) * mi;
     }
   }

@@ -43,25 +43,33 @@ struct SgdT {
 // Adam with PyTorch's semantics (eps added after the square root, bias correction):
 //   m <- b1 m + (1 - b1) g,  v <- b2 v + (1 - b2) g^2,
 //   theta <- theta - (lr / (1 - b1^t)) m / (sqrt(v) / sqrt(1 - b2^t) + eps).
-// With radam: the rectified variant (Liu et al. 2020, PyTorch's RAdam):
+// With radam: rectified Adam (Liu et al. 2020, Algorithm 2), as optax.radam computes it (the
+// optimizer purejaxql's PQN runs):
+//   m_hat = m / (1 - b1^t),  v_hat = v / (1 - b2^t),
 //   rho_inf = 2 / (1 - b2) - 1,  rho_t = rho_inf - 2 t b2^t / (1 - b2^t);
-//   if rho_t > 5: theta <- theta - lr m_hat r_t sqrt(1 - b2^t) / (sqrt(v) + eps),
+//   if rho_t >= radam_threshold:
+//     theta <- theta - lr r_t m_hat / (sqrt(v_hat) + eps),
 //     r_t = sqrt((rho_t - 4)(rho_t - 2) rho_inf / ((rho_inf - 4)(rho_inf - 2) rho_t));
-//   else:         theta <- theta - lr m_hat,  with m_hat = m / (1 - b1^t).
+//   else (the variance of the adaptive step is not yet tractable): SGD with momentum,
+//     theta <- theta - lr m_hat.
+// The threshold is optax's 5 (its `threshold`, compared with >=); the paper's Algorithm 2
+// rectifies as soon as rho_t > 4, and PyTorch's RAdam once rho_t > 5 with eps added to sqrt(v).
+// With b2 = 0.999 the first 5 steps are momentum steps under threshold 5, the first 4 under 4.
 struct AdamConfig {
   double lr = 1e-3;
   double beta1 = 0.9;
   double beta2 = 0.999;
   double eps = 1e-8;
   bool radam = false;
+  double radam_threshold = 5.0;
 };
 
 template <typename T>
 struct AdamT {
   std::vector<ParamT<T>*> params;
   AdamConfig cfg;
-  int64_t t = 0;                   // steps taken
-  std::vector<TensorT<T>> m, v;    // one pair per trainable parameter, in params order
+  int64_t t = 0;                 // steps taken
+  std::vector<TensorT<T>> m, v;  // one pair per trainable parameter, in params order
 
   AdamT(std::vector<ParamT<T>*> p, AdamConfig c);
   void step();

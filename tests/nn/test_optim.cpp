@@ -7,7 +7,8 @@ using namespace orthorl;
 using namespace orthorl::nn;
 
 namespace {
-// Reference Adam and RAdam in float64, written from the update equations (PyTorch's docs).
+// Reference Adam (PyTorch's docs) and RAdam (optax.radam) in float64, written from the update
+// equations.
 struct RefAdam {
   double lr = 0, b1 = 0.9, b2 = 0.999, eps = 1e-8;
   bool radam = false;
@@ -27,10 +28,9 @@ struct RefAdam {
       }
       const double rinf = 2 / (1 - b2) - 1;
       const double rt = rinf - 2 * t * std::pow(b2, t) / (1 - std::pow(b2, t));
-      if (rt > 5) {
+      if (rt >= 5) {
         const double r = std::sqrt((rt - 4) * (rt - 2) * rinf / ((rinf - 4) * (rinf - 2) * rt));
-        const double l = std::sqrt(1 - std::pow(b2, t)) / (std::sqrt(v[i]) + eps);
-        w[i] -= lr * mhat * r * l;
+        w[i] -= lr * r * mhat / (std::sqrt(vhat) + eps);
       } else {
         w[i] -= lr * mhat;
       }
@@ -50,15 +50,54 @@ TEST_CASE("Adam and RAdam match an independent float64 computation over several 
     RefAdam ref;
     ref.lr = 0.01;
     ref.radam = radam;
-    for (int step = 0; step < 10; ++step) {
+    for (int step = 0; step < 12; ++step) {  // RAdam: 5 momentum steps, then 7 rectified
       std::vector<double> g(5);
       for (int i = 0; i < 5; ++i) g[i] = p.grad[i] = rng.normal() + 0.1 * step;
       opt.step();
       ref.step(w, g);
     }
     for (int i = 0; i < 5; ++i) CHECK(p.value[i] == doctest::Approx(w[i]).epsilon(1e-12));
-    CHECK(opt.t == 10);
+    CHECK(opt.t == 12);
   }
+}
+
+TEST_CASE(
+    "RAdam follows a hand-computed sequence: momentum steps, then rectified at the threshold") {
+  // One weight w_0 = 1, gradient 2 at every step, lr 0.1, b1 0.9, b2 0.8, eps 0.5. A constant
+  // gradient makes m_hat = 2 and v_hat = 4 at every step. rho_inf = 2 / 0.2 - 1 = 9 and
+  // rho_t = 9 - 2 t 0.8^t / (1 - 0.8^t): 1, 1.889, 2.705, 3.450, 4.126, 4.737, 5.285, ...
+  // Threshold 5 (optax's): steps 1 to 6 are momentum steps of lr m_hat = 0.2, so w_6 = -0.2;
+  // step 7 has r_7 = sqrt(1.285 3.285 9 / (5 7 5.285)) = 0.453167 and moves
+  // lr r_7 m_hat / (sqrt(v_hat) + eps) = 0.1 0.453167 2 / 2.5 = 0.0362534: w_7 = -0.236253.
+  // Threshold 4 (the paper's): step 5 is already rectified, r_5 = 0.129277, a move of
+  // 0.1 0.129277 0.8 = 0.0103421 from w_4 = 0.2: w_5 = 0.189658.
+  auto run = [](double threshold, int steps) {
+    ParamT<double> p("w", Shape{1});
+    p.value[0] = 1;
+    AdamConfig c{0.1, 0.9, 0.8, 0.5, true, threshold};
+    AdamT<double> opt({&p}, c);
+    for (int s = 0; s < steps; ++s) {
+      p.grad[0] = 2;
+      opt.step();
+    }
+    return p.value[0];
+  };
+  CHECK(run(5, 1) == doctest::Approx(0.8).epsilon(1e-12));
+  CHECK(run(5, 6) == doctest::Approx(-0.2).epsilon(1e-12));
+  CHECK(run(5, 7) == doctest::Approx(-0.23625335923501176).epsilon(1e-12));
+  CHECK(run(5, 8) == doctest::Approx(-0.2799438695340586).epsilon(1e-12));
+  CHECK(run(4, 4) == doctest::Approx(0.2).epsilon(1e-12));
+  CHECK(run(4, 5) == doctest::Approx(0.1896578554133244).epsilon(1e-12));
+  // A momentum step scales with m_hat, not with the first moment m itself: gradients 1 then 3
+  // give m_2 = 0.9 0.1 + 0.1 3 = 0.39, m_hat_2 = 0.39 / 0.19, w_2 = 1 - 0.1 - 0.1 0.39 / 0.19.
+  ParamT<double> p("w", Shape{1});
+  p.value[0] = 1;
+  AdamT<double> opt({&p}, AdamConfig{0.1, 0.9, 0.8, 0.5, true});
+  p.grad[0] = 1;
+  opt.step();
+  p.grad[0] = 3;
+  opt.step();
+  CHECK(p.value[0] == doctest::Approx(1 - 0.1 - 0.1 * 0.39 / 0.19).epsilon(1e-12));
 }
 
 TEST_CASE("SGD, the global-norm clip and the linear schedule follow their formulas") {
