@@ -18,8 +18,9 @@ std::string preset_table() {
   std::string s =
       "\nKeys (override with --set key=value, or in a --config file): key = default, what it\n"
       "means, and [where the default comes from: paper = the paper's Appendix A table,\n"
-      "purejaxrl = its DQN, which the table follows, ours = our choice where both are\n"
-      "silent].\n";
+      "purejaxrl = its DQN, which the table follows, cleanrl = ppo_atari.py where the PPO\n"
+      "table is silent, purejaxql = its pqn_minatar.py, which the PQN presets follow, ours =\n"
+      "our choice where all are silent].\n";
   std::vector<std::string> agents_done;
   for (const rl::Preset& first : rl::presets()) {
     if (std::find(agents_done.begin(), agents_done.end(), first.agent) != agents_done.end())

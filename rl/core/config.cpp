@@ -37,6 +37,7 @@ std::string to_string(KeySource s) {
     case KeySource::kPaper: return "paper";
     case KeySource::kPurejaxrl: return "purejaxrl";
     case KeySource::kCleanRL: return "cleanrl";
+    case KeySource::kPurejaxql: return "purejaxql";
     case KeySource::kOurs: return "ours";
   }
   return "?";

@@ -34,10 +34,10 @@ void from_json(const nlohmann::json& j, ProjectionInit& i);
 namespace orthorl::rl {
 
 // Where a key's default comes from, as `train --help` says: the paper's appendix table,
-// purejaxrl (which the paper's DQN follows), CleanRL (where the PPO table is silent), or our
-// choice where all are silent.
-enum class KeySource { kPaper, kPurejaxrl, kCleanRL, kOurs };
-std::string to_string(KeySource s);  // "paper", "purejaxrl", "cleanrl", "ours"
+// purejaxrl (which the paper's DQN follows), CleanRL (where the PPO table is silent), purejaxql
+// (its MinAtar PQN, which the paper's PQN follows), or our choice where all are silent.
+enum class KeySource { kPaper, kPurejaxrl, kCleanRL, kPurejaxql, kOurs };
+std::string to_string(KeySource s);  // "paper", "purejaxrl", "cleanrl", "purejaxql", "ours"
 
 // One key of a flat config: its name, one line on what it means, where its default comes from.
 struct KeyDoc {
@@ -96,6 +96,7 @@ struct NetworkConfig {
   int k = 2;
   nn::ProjectionInit projection_init = nn::ProjectionInit::kQr;
   bool projection_layer_norm = false;
+  bool encoder_layer_norm = false;
 
   // The width of h: k, or D for the baseline. The one place that rule is written.
   int bottleneck_width() const {
@@ -127,8 +128,10 @@ void for_each_key(C& c, F&& f) {
     "D with projection none", kOurs);
   f("projection_init", c.projection_init, "how an orthonormal B is drawn: qr, svd or polar",
     kPaper);
-  f("projection_layer_norm", c.projection_layer_norm, "LayerNorm after the projection (PQN's)",
-    kOurs);
+  f("projection_layer_norm", c.projection_layer_norm, "LayerNorm after the projection", kOurs);
+  f("encoder_layer_norm", c.encoder_layer_norm,
+    "LayerNorm (eps 1e-6) after the conv, over its channels, and after each encoder layer, "
+    "before the activation (the PQN presets: purejaxql's pqn_minatar.py)", kOurs);
 }
 
 // The JSON form of each part: an object with every key of for_each_key; from JSON, missing keys

@@ -6,6 +6,11 @@
 
 namespace orthorl::rl {
 
+namespace {
+// Flax's LayerNorm epsilon, which purejaxql's networks use.
+constexpr double kLayerNormEps = 1e-6;
+}  // namespace
+
 BottleneckNet::BottleneckNet(const envs::Space& observation_space, const NetworkConfig& c,
                              const std::vector<HeadSpec>& head_specs, Rng& init_rng,
                              Rng& projection_rng, double encoder_gain) {
@@ -17,16 +22,18 @@ BottleneckNet::BottleneckNet(const envs::Space& observation_space, const Network
     height = s[0], width = s[1], channels = s[2];
     const int kernel = c.conv_kernel;
     if (kernel > height || kernel > width)
-      throw InputError("conv_kernel = " + std::to_string(kernel) + " for observations of shape (" +
-                       std::to_string(height) + "," + std::to_string(width) + "," +
-                       std::to_string(channels) + "); accepted: 1 <= conv_kernel <= " +
-                       std::to_string(std::min(height, width)));
+      throw InputError(
+          "conv_kernel = " + std::to_string(kernel) + " for observations of shape (" +
+          std::to_string(height) + "," + std::to_string(width) + "," + std::to_string(channels) +
+          "); accepted: 1 <= conv_kernel <= " + std::to_string(std::min(height, width)));
     conv = nn::Conv2d(channels, c.conv_filters, kernel, 1, 0, c.init, init_rng, encoder_gain);
     encoder_in = c.conv_filters * (height - kernel + 1) * (width - kernel + 1);
+    if (c.encoder_layer_norm) conv_norm = nn::LayerNorm(c.conv_filters, kLayerNormEps);
   }
   std::vector<int> sizes = {encoder_in};
   for (int i = 0; i < c.encoder_layers; ++i) sizes.push_back(c.encoder_width);
-  encoder = nn::MLP(sizes, c.activation, c.init, init_rng, encoder_gain, true);
+  encoder = nn::MLP(sizes, c.activation, c.init, init_rng, encoder_gain, true,
+                    c.encoder_layer_norm ? kLayerNormEps : 0.0);
   projection = nn::OrthoProjection(c.encoder_width, k, c.projection, c.projection_init,
                                    projection_rng, c.projection_layer_norm);
   for (const HeadSpec& spec : head_specs) {
@@ -44,7 +51,15 @@ BottleneckNet::Features BottleneckNet::features(Tape<float>& t, Var obs) {
     const int n = t.value(obs).dim(0);
     x = autograd::permute(t, autograd::reshape(t, x, Shape{n, height, width, channels}),
                           {0, 3, 1, 2});
-    x = autograd::flatten(t, autograd::relu(t, conv->forward(t, x)));
+    x = conv->forward(t, x);  // (N, F, H', W')
+    if (conv_norm) {
+      // LayerNorm over F at each position: (N, F, H', W') -> (N H' W', F) -> back to (N, ...).
+      const Shape s = t.value(x).shape();
+      x = autograd::permute(t, x, {0, 2, 3, 1});
+      x = autograd::reshape(t, x, Shape{n * s[2] * s[3], s[1]});
+      x = autograd::reshape(t, conv_norm->forward(t, x), Shape{n, s[1] * s[2] * s[3]});
+    }
+    x = autograd::flatten(t, autograd::relu(t, x));
   }
   Features f;
   f.z = encoder.forward(t, x);

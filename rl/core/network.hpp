@@ -1,9 +1,13 @@
 // BottleneckNet: the paper's architecture for every agent, built from the observation space.
 //   encoder     z = enc(obs)   vectors (any space but an image): an MLP over the flattened
-//                              observation, Linear(O, D) act [Linear(D, D) act]... (act after every layer, so z = act(.));
-//                              images (rank-3 Box H x W x C, MinAtar's HWC): permute to CHW,
-//                              Conv(C -> F, K x K, stride 1, no padding) ReLU, flatten, then the
-//                              same MLP from F (H-K+1) (W-K+1) to D
+//                              observation, Linear(O, D) act [Linear(D, D) act]... (act after every
+//                              layer, so z = act(.)); images (rank-3 Box H x W x C, MinAtar's HWC):
+//                              permute to CHW, Conv(C -> F, K x K, stride 1, no padding) ReLU,
+//                              flatten, then the same MLP from F (H-K+1) (W-K+1) to D; with
+//                              encoder_layer_norm (PQN), a LayerNorm over the F channels at each
+//                              position between the conv and its ReLU (then flattened position-
+//                              major, as Flax's NHWC), and one between each encoder layer and its
+//                              activation
 //   projection  h = B^T z      OrthoProjection(D, k); the identity for the baseline (k = D)
 //   heads       y_i = head_i(h)  Linear(k, n_i), or with hidden layers Linear(k, W) act ...
 // Only h reaches the heads. DQN has one head (Q, n = |A|); an actor-critic has two.
@@ -40,7 +44,8 @@ struct BottleneckNet {
     nn::MLP mlp;
   };
 
-  std::optional<nn::Conv2d> conv;  // images only
+  std::optional<nn::Conv2d> conv;           // images only
+  std::optional<nn::LayerNorm> conv_norm;   // LayerNorm(F) after the conv (encoder_layer_norm)
   int height = 0, width = 0, channels = 0;  // of an image observation
   nn::MLP encoder;
   nn::OrthoProjection projection;
@@ -56,7 +61,7 @@ struct BottleneckNet {
   struct Features {
     Var z, h;
   };
-  Features features(Tape<float>& t, Var obs);                  // encoder, then projection
+  Features features(Tape<float>& t, Var obs);  // encoder, then projection
   Var head(Tape<float>& t, int i, Var h) { return heads[size_t(i)].mlp.forward(t, h); }
 
   // The same network with every parameter frozen (not trainable): a target network.
@@ -68,6 +73,7 @@ struct BottleneckNet {
   template <typename F>
   void for_each_param(const std::string& prefix, F&& f) {
     if (conv) conv->for_each_param(nn::join_name(prefix, "conv"), f);
+    if (conv_norm) conv_norm->for_each_param(nn::join_name(prefix, "conv_norm"), f);
     encoder.for_each_param(nn::join_name(prefix, "encoder"), f);
     projection.for_each_param(nn::join_name(prefix, "projection"), f);
     for (Head& head : heads) head.mlp.for_each_param(nn::join_name(prefix, head.name), f);

@@ -15,6 +15,9 @@ TEST_CASE("Linear, MLP, LayerNorm and Conv2d gradients match finite differences"
   check_module_gradient(lin, random_tensor(Shape{4, 5}, 2));
   MLPT<double> mlp({3, 6, 6, 2}, Activation::kTanh, Init::kXavierUniform, rng);
   check_module_gradient(mlp, random_tensor(Shape{4, 3}, 3));
+  MLPT<double> normed({3, 6, 6}, Activation::kTanh, Init::kXavierUniform, rng, 1.0, true, 1e-6);
+  REQUIRE(normed.norms.size() == 2);
+  check_module_gradient(normed, random_tensor(Shape{4, 3}, 7));
   LayerNormT<double> ln(6);
   ln.gamma.value = random_tensor(Shape{6}, 4, 0.5, 1.5);
   check_module_gradient(ln, random_tensor(Shape{3, 6}, 5));
@@ -101,8 +104,8 @@ TEST_CASE("Sequential composes a conv encoder and names parameters by position")
       .add(LinearT<double>(3 * 2 * 2, 2, Init::kXavierUniform, rng));
   std::vector<std::string> names;
   net.for_each_param("net", [&](const std::string& n, ParamT<double>&) { names.push_back(n); });
-  CHECK(names == std::vector<std::string>{"net.0.weight", "net.0.bias", "net.3.weight",
-                                          "net.3.bias"});
+  CHECK(names ==
+        std::vector<std::string>{"net.0.weight", "net.0.bias", "net.3.weight", "net.3.bias"});
   check_module_gradient(net, random_tensor(Shape{2, 2, 4, 4}, 8));
 }
 
