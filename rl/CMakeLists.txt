@@ -5,7 +5,7 @@ add_library(orthorl_rl
   core/network.cpp core/overrides.cpp core/run.cpp core/run_lock.cpp core/run_writer.cpp
   core/progress.cpp core/signals.cpp
   agents/dqn.cpp agents/dqn_config.cpp agents/replay_buffer.cpp agents/returns.cpp
-  agents/ppo.cpp agents/ppo_config.cpp
+  agents/ppo.cpp agents/ppo_config.cpp agents/pqn.cpp agents/pqn_config.cpp
   experiments/presets.cpp experiments/report.cpp experiments/statistics.cpp experiments/sweep.cpp)
 add_library(orthorl::rl ALIAS orthorl_rl)
 target_link_libraries(orthorl_rl PUBLIC orthorl::nn orthorl::envs nlohmann_json::nlohmann_json)
