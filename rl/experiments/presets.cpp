@@ -5,6 +5,7 @@
 
 #include "rl/agents/dqn.hpp"
 #include "rl/agents/ppo.hpp"
+#include "rl/agents/pqn.hpp"
 #include "rl/core/overrides.hpp"
 #include "tensor/atomic_file.hpp"
 
@@ -25,10 +26,18 @@ Preset ppo_preset(const char* name, const std::string& env) {
           ppo_defaults(env).to_json()};
 }
 
+Preset pqn_preset(const char* name, const std::string& env) {
+  return {name, "pqn",
+          "purejaxql's pqn_minatar.py and its MinAtar config, on MinAtar's default variant, with "
+          "the paper's evaluation protocol",
+          pqn_defaults(env).to_json()};
+}
+
 std::vector<AgentEntry>& agents() {
   static std::vector<AgentEntry> table = {
       agent_entry<DqnExperiment, train_dqn, restore_dqn>("dqn"),
       agent_entry<PpoExperiment, train_ppo, restore_ppo>("ppo"),
+      agent_entry<PqnExperiment, train_pqn, restore_pqn>("pqn"),
   };
   return table;
 }
@@ -49,6 +58,14 @@ std::vector<Preset>& preset_table() {
       ppo_preset("freeway-ppo", "Freeway-MinAtar"),
       ppo_preset("asterix-ppo", "Asterix-MinAtar"),
       ppo_preset("seaquest-ppo", "Seaquest-MinAtar"),
+      // purejaxql's MinAtar config has one set of values for every game: minatar-pqn is
+      // Breakout (another game with env=...), and one preset per game names its env for sweeps.
+      pqn_preset("minatar-pqn", "Breakout-MinAtar"),
+      pqn_preset("breakout-pqn", "Breakout-MinAtar"),
+      pqn_preset("spaceinvaders-pqn", "SpaceInvaders-MinAtar"),
+      pqn_preset("freeway-pqn", "Freeway-MinAtar"),
+      pqn_preset("asterix-pqn", "Asterix-MinAtar"),
+      pqn_preset("seaquest-pqn", "Seaquest-MinAtar"),
   };
   return table;
 }
