@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "autograd/ops.hpp"
+#include "rl/agents/rows.hpp"
 
 namespace orthorl::rl {
 
@@ -31,16 +32,6 @@ void store_step(ReplayBuffer& buffer, std::span<const float> obs_before,
 }
 
 namespace {
-
-// Row-wise argmax of (rows, A).
-void greedy(const Tensor& q, std::vector<int>& out) {
-  const int rows = q.rows(), a = q.cols();
-  out.resize(rows);
-  for (int i = 0; i < rows; ++i) {
-    const float* r = q.data() + int64_t(i) * a;
-    out[i] = int(std::max_element(r, r + a) - r);
-  }
-}
 
 int discrete_actions(const envs::VectorEnv& envs, const std::string& id) {
   if (envs.action_space().kind != envs::Space::Kind::kDiscrete)
@@ -105,7 +96,7 @@ void DqnAgent::act_and_store() {
     std::copy(obs.begin(), obs.end(), obs_tensor_.data());
     act_tape_.clear();
     const auto f = online_.features(act_tape_, act_tape_.leaf(obs_tensor_));
-    greedy(act_tape_.value(online_.head(act_tape_, 0, f.h)), greedy_);
+    argmax_rows(act_tape_.value(online_.head(act_tape_, 0, f.h)), greedy_);
     for (int i = 0; i < n; ++i)
       if (actions_[i] < 0) actions_[i] = greedy_[i];
   }
@@ -159,7 +150,7 @@ double DqnAgent::update(const ReplayBuffer::Batch& batch) {
 void DqnAgent::evaluation_policy(const Tensor& obs, PolicyStep& out) {
   eval_tape_.clear();
   const auto f = online_.features(eval_tape_, eval_tape_.leaf(obs));
-  greedy(eval_tape_.value(online_.head(eval_tape_, 0, f.h)), out.actions);
+  argmax_rows(eval_tape_.value(online_.head(eval_tape_, 0, f.h)), out.actions);
   out.z = &eval_tape_.value(f.z);
   out.h = &eval_tape_.value(f.h);
 }

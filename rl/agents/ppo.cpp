@@ -7,6 +7,7 @@
 
 #include "autograd/ops.hpp"
 #include "rl/agents/returns.hpp"
+#include "rl/agents/rows.hpp"
 
 namespace orthorl::rl {
 
@@ -55,23 +56,6 @@ int discrete_actions(const envs::VectorEnv& envs, const std::string& id) {
     throw InputError("ppo: env " + id + " has " + envs.action_space().str() +
                      " actions; this PPO needs a discrete action space");
   return envs.action_space().n;
-}
-
-// Row-wise argmax of (rows, A).
-void argmax_rows(const Tensor& x, std::vector<int>& out) {
-  const int rows = x.rows(), a = x.cols();
-  out.resize(rows);
-  for (int i = 0; i < rows; ++i) {
-    const float* r = x.data() + int64_t(i) * a;
-    out[i] = int(std::max_element(r, r + a) - r);
-  }
-}
-
-// Rows `rows` of src (R, O) into dst (rows.size(), O).
-void copy_rows(std::span<const float> src, int o, std::span<const int> rows, Tensor& dst) {
-  dst.resize(Shape{int(rows.size()), o});
-  for (size_t r = 0; r < rows.size(); ++r)
-    std::copy_n(src.data() + int64_t(rows[r]) * o, o, dst.data() + int64_t(r) * o);
 }
 
 }  // namespace
