@@ -96,19 +96,22 @@ TEST_CASE("PQN's schedules: epsilon by iteration, lr by gradient step, both line
 }
 
 TEST_CASE("PQN on Breakout-MinAtar with a small budget scores far above the random policy") {
+  // 32 envs x 32 steps, 80 iterations of 2 epochs x 8 minibatches (128 rows); the rest is the
+  // minatar-pqn preset, its schedules scaled to the budget.
   PqnExperiment c = pqn_defaults("Breakout-MinAtar");
   c.run.num_envs = 32;
   c.algo.num_minibatches = 8;
   c.network.k = 3;
-  c.run.total_timesteps = 40960;
+  c.run.total_timesteps = 81920;
   c.run.num_evals = 2;
   c.run.test_envs = 32;
   const TrainResult r = train_pqn(c, 0, {});
   REQUIRE(r.status == "finished");
   // A uniform-random policy averages 0.38 on Breakout-MinAtar (sticky 0.1, minimal actions;
-  // tests/data/minatar_random_policy_reference.json), standard deviation 0.65.
-  CHECK(last(r, "train_return_mean") > 1.2);
-  CHECK(r.final_eval_return > 1.5);
+  // tests/data/minatar_random_policy_reference.json), standard deviation 0.65. Seeds 0, 1 and 2
+  // of this budget end at train returns 3.55, 2.18, 2.22 and eval returns 4.38, 3.41, 2.78.
+  CHECK(last(r, "train_return_mean") > 1.5);
+  CHECK(r.final_eval_return > 2.0);
 }
 
 TEST_CASE("minatar-pqn is registered: train, sweep and report find its agent") {
