@@ -122,8 +122,8 @@ TEST_CASE("GAE equals its definition's discounted sum of TD errors on a random r
   double worst = 0;
   for (int t = 0; t < steps; ++t)
     for (int i = 0; i < envs; ++i)
-      worst = std::max(worst, std::abs(a[size_t(t) * envs + i] -
-                                       advantage_by_sum(r, t, i, 0.99, 0.95)));
+      worst = std::max(worst,
+                       std::abs(a[size_t(t) * envs + i] - advantage_by_sum(r, t, i, 0.99, 0.95)));
   CHECK(worst < 1e-4);
 }
 
@@ -173,6 +173,43 @@ TEST_CASE("lambda-returns equal the forward view's weighted n-step returns on a 
         worst = std::max(worst, std::abs(g[size_t(t) * envs + i] -
                                          lambda_return_forward(r, t, i, 0.99, lambda)));
     CHECK(worst < 1e-4);
+  }
+}
+
+TEST_CASE(
+    "the textbook lambda-returns differ from purejaxql's scan by one bootstrap, decaying back") {
+  // purejaxql's pqn_minatar.py as ../shared/REFERENCES.md section 2.3 states it, without ends:
+  // G_{T-1} = r_{T-1} + gamma q_T; then for t = T-2 .. 0 with carry q_next (first q_T, then the
+  // stored q_t once G_t is computed): G_t = r_t + gamma q_next + gamma lambda (G_{t+1} - q_next).
+  const int steps = 12;
+  const double gamma = 0.99, lambda = 0.65;
+  Rng rng(13);
+  Rollout r{steps, 1, {}, {}, {}, {}, {}};
+  for (int t = 0; t < steps; ++t) {
+    r.rewards.push_back(float(rng.normal()));
+    r.final_values.push_back(0);
+    r.terminated.push_back(0);
+    r.truncated.push_back(0);
+  }
+  for (int t = 0; t <= steps; ++t) r.values.push_back(float(rng.normal()));
+  std::vector<double> scan(steps);
+  scan[steps - 1] = r.rewards[steps - 1] + gamma * r.values[steps];
+  double q_next = r.values[steps];
+  for (int t = steps - 2; t >= 0; --t) {
+    scan[size_t(t)] =
+        r.rewards[size_t(t)] + gamma * q_next + gamma * lambda * (scan[size_t(t + 1)] - q_next);
+    q_next = r.values[size_t(t)];
+  }
+  // The two agree at T - 1; at T - 2 they differ by gamma (1 - lambda) (q_{T-1} - q_T), and that
+  // difference reaches step t weighted by (gamma lambda)^(T - 2 - t).
+  const auto g = run_lambda(r, gamma, lambda);
+  CHECK(g[steps - 1] == doctest::Approx(scan[steps - 1]).epsilon(1e-6));
+  const double gap = gamma * (1 - lambda) * (double(r.values[steps - 1]) - r.values[steps]);
+  REQUIRE(std::abs(gap) > 0.01);
+  for (int t = steps - 2; t >= 0; --t) {
+    CAPTURE(t);
+    CHECK(g[size_t(t)] - scan[size_t(t)] ==
+          doctest::Approx(gap * std::pow(gamma * lambda, steps - 2 - t)).epsilon(1e-4).scale(1));
   }
 }
 
