@@ -103,11 +103,12 @@ TEST_CASE("the flat JSON form keeps every key name of earlier config.json files"
         "encoder_width", "conv_filters", "conv_kernel", "head_hidden_layers", "head_width",
         "activation", "init", "projection",
         "k", "projection_init", "projection_layer_norm", "loss", "max_grad_norm", "test_envs",
-        "num_evals", "test_epsilon", "checkpoint_every_evals", "threads", "env_options"}) {
+        "num_evals", "test_epsilon", "checkpoint_every_evals", "threads", "env_options",
+        "encoder_layer_norm"}) {
     CAPTURE(key);
     CHECK(j.contains(key));
   }
-  CHECK(j.size() == 37);
+  CHECK(j.size() == 38);
   CHECK(j.at("init") == "lecun_normal");
   CHECK(DqnExperiment::from_json(j).to_json() == j);
 }
