@@ -8,6 +8,7 @@
 #include "autograd/ops.hpp"
 #include "rl/core/actions.hpp"
 #include "rl/agents/returns.hpp"
+#include "rl/agents/rows.hpp"
 
 namespace orthorl::rl {
 
@@ -93,13 +94,6 @@ std::vector<float> bounds(const envs::Space& space, bool high) {
   std::vector<float> out;
   for (double v : high ? space.high : space.low) out.push_back(float(v));
   return out;
-}
-
-// Rows `rows` of src (R, O) into dst (rows.size(), O).
-void copy_rows(std::span<const float> src, int o, std::span<const int> rows, Tensor& dst) {
-  dst.resize(Shape{int(rows.size()), o});
-  for (size_t r = 0; r < rows.size(); ++r)
-    std::copy_n(src.data() + int64_t(rows[r]) * o, o, dst.data() + int64_t(r) * o);
 }
 
 }  // namespace

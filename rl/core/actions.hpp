@@ -19,4 +19,13 @@ inline void argmax_rows(const Tensor& x, std::vector<int>& out) {
   }
 }
 
+// The greedy actions of Q values (rows, A) and their values max_a Q, as a value-based agent's
+// evaluation policy reports them (PolicyStep::actions and ::value).
+inline void greedy_with_values(const Tensor& q, std::vector<int>& actions,
+                               std::vector<float>& values) {
+  argmax_rows(q, actions);
+  values.resize(actions.size());
+  for (size_t i = 0; i < values.size(); ++i) values[i] = q.data()[int64_t(i) * q.cols() + actions[i]];
+}
+
 }  // namespace orthorl::rl
