@@ -39,7 +39,9 @@ std::string preset_table() {
       for (auto it = p.config.begin(); it != p.config.end(); ++it)
         if (first.config.at(it.key()) != it.value())
           diff += (diff.empty() ? "" : ", ") + it.key() + " = " + it.value().dump();
-      s += "  preset " + p.name + " differs in: " + diff + "\n";
+      s += "  preset " + p.name +
+           (diff.empty() ? " has the same values (a name for sweeps)" : " differs in: " + diff) +
+           "\n";
     }
   }
   return s +

@@ -22,5 +22,9 @@ TEST_CASE("train --help lists every key with its default, a description and its 
                                               " +[^ \n][^\n]{4,} \\[(paper|purejaxrl|ours)\\]\n")));
   }
   CHECK(r.out.find("preset acrobot-dqn differs in: env = \"Acrobot-v1\"") != std::string::npos);
+  // A preset equal to its agent's first says so instead of listing nothing.
+  CHECK(r.out.find("preset breakout-ppo has the same values (a name for sweeps)") !=
+        std::string::npos);
+  CHECK(r.out.find("differs in: \n") == std::string::npos);
   CHECK(r.out.find("--strict") != std::string::npos);
 }
