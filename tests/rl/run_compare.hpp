@@ -1,9 +1,12 @@
 // Comparing two run directories byte for byte, leaving out what holds wall-clock time.
 #pragma once
 
+#include <doctest/doctest.h>
+
 #include <sstream>
 #include <string>
 
+#include "rl/core/run.hpp"
 #include "tensor/archive.hpp"
 #include "tensor/atomic_file.hpp"
 
@@ -32,6 +35,33 @@ inline std::string state_without_wall(const std::string& dir) {
         name.rfind("writer/", 0) != 0)
       out += name + "=" + bytes + "\n";
   return out;
+}
+
+// Two run directories that must hold the same run: metrics.csv but for its wall-clock columns,
+// every evaluation episode, and the checkpoint's state.
+inline void check_same_run(const std::string& a, const std::string& b) {
+  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
+  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
+  CHECK(state_without_wall(a) == state_without_wall(b));
+}
+
+// train(options) run to its end in `full`, and in `cut` stopped after stop_at env steps, then
+// resumed: the same run. Returns the stopped part's result, for the caller's own checks.
+template <typename Train>
+rl::TrainResult check_resume_identical(Train train, const std::string& full, const std::string& cut,
+                                       int64_t stop_at) {
+  const rl::TrainResult whole = train(rl::TrainOptions{full});
+  rl::TrainOptions stop{cut};
+  stop.stop_at_steps = stop_at;
+  const rl::TrainResult first = train(stop);
+  CHECK(first.status == "interrupted");
+  rl::TrainOptions again{cut};
+  again.resume = true;
+  const rl::TrainResult rest = train(again);
+  CHECK(rest.status == "finished");
+  CHECK(rest.final_eval_return == whole.final_eval_return);
+  check_same_run(full, cut);
+  return first;
 }
 
 }  // namespace orthorl::testing

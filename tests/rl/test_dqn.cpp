@@ -14,8 +14,8 @@
 
 using namespace orthorl;
 using namespace orthorl::rl;
-using orthorl::testing::metrics_without_wall;
-using orthorl::testing::state_without_wall;
+using orthorl::testing::check_resume_identical;
+using orthorl::testing::check_same_run;
 
 namespace {
 
@@ -136,9 +136,7 @@ TEST_CASE("a run gives identical bytes at 1 and 2 threads") {
   train_dqn(c, 3, {a});
   c.run.threads = 2;
   train_dqn(c, 3, {b});
-  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
-  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
-  CHECK(state_without_wall(a) == state_without_wall(b));
+  check_same_run(a, b);
   // The config differs only in its thread count.
   CHECK(read_file(a + "/summary.json").find("\"finished\"") != std::string::npos);
 }
@@ -146,19 +144,10 @@ TEST_CASE("a run gives identical bytes at 1 and 2 threads") {
 TEST_CASE("a stopped and resumed run ends bit-identical to an uninterrupted one") {
   DqnExperiment c = tiny_config();
   const std::string full = tmpdir("full"), cut = tmpdir("cut");
-  const TrainResult whole = train_dqn(c, 5, {full});
-  TrainOptions stop{cut};
-  stop.stop_at_steps = 2500;  // mid-interval: accumulators and buffer are saved half-way
-  const TrainResult first = train_dqn(c, 5, stop);
-  CHECK(first.status == "interrupted");
-  CHECK(!std::filesystem::exists(cut + "/summary.json"));
-  TrainOptions again{cut};
-  again.resume = true;
-  const TrainResult rest = train_dqn(c, 5, again);
-  CHECK(rest.status == "finished");
-  CHECK(rest.final_eval_return == whole.final_eval_return);
-  CHECK(metrics_without_wall(full) == metrics_without_wall(cut));
-  CHECK(state_without_wall(full) == state_without_wall(cut));
+  // Stopped mid-interval: the accumulators and the buffer are saved half-way.
+  const TrainResult first = check_resume_identical(
+      [&](const TrainOptions& o) { return train_dqn(c, 5, o); }, full, cut, 2500);
+  CHECK(first.env_steps < c.run.total_timesteps);
 }
 
 TEST_CASE("resume refuses a missing checkpoint and a checkpoint of another config") {

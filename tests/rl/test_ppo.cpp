@@ -14,8 +14,8 @@
 
 using namespace orthorl;
 using namespace orthorl::rl;
-using orthorl::testing::metrics_without_wall;
-using orthorl::testing::state_without_wall;
+using orthorl::testing::check_resume_identical;
+using orthorl::testing::check_same_run;
 
 namespace {
 
@@ -110,9 +110,7 @@ TEST_CASE("a PPO run gives identical bytes at 1 and 2 threads") {
   train_ppo(c, 3, {b});
   CHECK(r.status == "finished");
   CHECK(r.metrics.size() == 3);
-  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
-  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
-  CHECK(state_without_wall(a) == state_without_wall(b));
+  check_same_run(a, b);
 }
 
 TEST_CASE("a PPO run whose update products are cut into blocks gives identical bytes at 1 and 2 "
@@ -136,27 +134,16 @@ TEST_CASE("a PPO run whose update products are cut into blocks gives identical b
   c.run.threads = 2;
   train_ppo(c, 4, {b});
   CHECK(r.status == "finished");
-  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
-  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
-  CHECK(state_without_wall(a) == state_without_wall(b));
+  check_same_run(a, b);
 }
 
 TEST_CASE("a stopped and resumed PPO run ends bit-identical to an uninterrupted one") {
   PpoExperiment c = tiny_config();
   const std::string full = tmpdir("full"), cut = tmpdir("cut");
-  const TrainResult whole = train_ppo(c, 5, {full});
-  TrainOptions stop{cut};
-  stop.stop_at_steps = 300;  // after iteration 3, between evaluations 1 and 2
-  const TrainResult first = train_ppo(c, 5, stop);
-  CHECK(first.status == "interrupted");
+  // Stopped after iteration 3, between evaluations 1 and 2.
+  const TrainResult first = check_resume_identical(
+      [&](const TrainOptions& o) { return train_ppo(c, 5, o); }, full, cut, 300);
   CHECK(first.env_steps == 384);
-  TrainOptions again{cut};
-  again.resume = true;
-  const TrainResult rest = train_ppo(c, 5, again);
-  CHECK(rest.status == "finished");
-  CHECK(rest.final_eval_return == whole.final_eval_return);
-  CHECK(metrics_without_wall(full) == metrics_without_wall(cut));
-  CHECK(state_without_wall(full) == state_without_wall(cut));
 }
 
 TEST_CASE("PPO on Breakout-MinAtar with a small budget scores far above the random policy") {

@@ -16,7 +16,8 @@
 
 using namespace orthorl;
 using namespace orthorl::rl;
-using orthorl::testing::metrics_without_wall;
+using orthorl::testing::check_resume_identical;
+using orthorl::testing::check_same_run;
 using orthorl::testing::state_without_wall;
 
 namespace {
@@ -119,9 +120,7 @@ TEST_CASE("a continuous PPO run gives identical bytes at 1 and 2 threads") {
   CHECK(r.metrics.size() == 2);
   CHECK(last(r, "unstable_steps") == 0);
   CHECK(last(r, "action_std") > 0.5);
-  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
-  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
-  CHECK(state_without_wall(a) == state_without_wall(b));
+  check_same_run(a, b);
   // The checkpoint holds the Gaussian's log_std and the observation normaliser.
   const std::string state = state_without_wall(a);
   CHECK(state.find("agent/net/actor.log_std=") != std::string::npos);
@@ -131,19 +130,8 @@ TEST_CASE("a continuous PPO run gives identical bytes at 1 and 2 threads") {
 TEST_CASE("a stopped and resumed continuous PPO run ends bit-identical to an uninterrupted one") {
   PpoExperiment c = tiny_config();
   const std::string full = tmpdir("full"), cut = tmpdir("cut");
-  const TrainResult whole = train_ppo(c, 5, {full});
-  TrainOptions stop{cut};
-  stop.stop_at_steps = 40;  // at the end of iteration 2, half-way
-  const TrainResult first = train_ppo(c, 5, stop);
-  CHECK(first.status == "interrupted");
-  TrainOptions again{cut};
-  again.resume = true;
-  const TrainResult rest = train_ppo(c, 5, again);
-  CHECK(rest.status == "finished");
-  CHECK(rest.final_eval_return == whole.final_eval_return);
-  CHECK(metrics_without_wall(full) == metrics_without_wall(cut));
-  CHECK(read_file(full + "/eval_episodes.csv") == read_file(cut + "/eval_episodes.csv"));
-  CHECK(state_without_wall(full) == state_without_wall(cut));
+  // Stopped at the end of iteration 2, half-way.
+  check_resume_identical([&](const TrainOptions& o) { return train_ppo(c, 5, o); }, full, cut, 40);
 }
 
 TEST_CASE("an unstable MuJoCo step is counted, dropped from the update, and training goes on") {

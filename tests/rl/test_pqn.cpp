@@ -10,8 +10,8 @@
 
 using namespace orthorl;
 using namespace orthorl::rl;
-using orthorl::testing::metrics_without_wall;
-using orthorl::testing::state_without_wall;
+using orthorl::testing::check_resume_identical;
+using orthorl::testing::check_same_run;
 
 namespace {
 
@@ -52,27 +52,16 @@ TEST_CASE("a PQN run gives identical bytes at 1 and 2 threads") {
   train_pqn(c, 3, {b});
   CHECK(r.status == "finished");
   CHECK(r.metrics.size() == 3);
-  CHECK(metrics_without_wall(a) == metrics_without_wall(b));
-  CHECK(read_file(a + "/eval_episodes.csv") == read_file(b + "/eval_episodes.csv"));
-  CHECK(state_without_wall(a) == state_without_wall(b));
+  check_same_run(a, b);
 }
 
 TEST_CASE("a stopped and resumed PQN run ends bit-identical to an uninterrupted one") {
   PqnExperiment c = tiny_config();
   const std::string full = tmpdir("full"), cut = tmpdir("cut");
-  const TrainResult whole = train_pqn(c, 5, {full});
-  TrainOptions stop{cut};
-  stop.stop_at_steps = 300;  // after iteration 3, between evaluations 1 and 2
-  const TrainResult first = train_pqn(c, 5, stop);
-  CHECK(first.status == "interrupted");
+  // Stopped after iteration 3, between evaluations 1 and 2.
+  const TrainResult first = check_resume_identical(
+      [&](const TrainOptions& o) { return train_pqn(c, 5, o); }, full, cut, 300);
   CHECK(first.env_steps == 384);
-  TrainOptions again{cut};
-  again.resume = true;
-  const TrainResult rest = train_pqn(c, 5, again);
-  CHECK(rest.status == "finished");
-  CHECK(rest.final_eval_return == whole.final_eval_return);
-  CHECK(metrics_without_wall(full) == metrics_without_wall(cut));
-  CHECK(state_without_wall(full) == state_without_wall(cut));
 }
 
 TEST_CASE("PQN's schedules: epsilon by iteration, lr by gradient step, both linear") {
