@@ -17,6 +17,7 @@
 
 #include "rl/agents/dqn.hpp"
 #include "rl/agents/ppo.hpp"
+#include "rl/agents/pqn.hpp"
 #include "tensor/gemm.hpp"
 
 namespace {
@@ -295,6 +296,28 @@ TEST_CASE("a steady-state PPO iteration at the preset's shapes allocates nothing
     CHECK(news == 0);
     CHECK(mallocs == 0);
   }
+}
+
+TEST_CASE("a steady-state PQN iteration (rollout, lambda-returns, every minibatch) allocates "
+          "nothing") {
+  orthorl::rl::PqnExperiment c = orthorl::rl::pqn_defaults("Breakout-MinAtar");
+  c.run.num_envs = 8;
+  c.algo.num_steps = 32;
+  c.algo.num_minibatches = 4;
+  c.network.encoder_width = 64;
+  orthorl::rl::PqnAgent agent(c, 5);
+  agent.start(5);
+  for (int i = 0; i < 3; ++i) agent.iterate();
+  long news = 0, mallocs = 0;
+  {
+    AllocationCount count;
+    agent.iterate();
+    agent.iterate();
+    news = count.new_calls();
+    mallocs = count.malloc_calls();
+  }
+  CHECK(news == 0);
+  CHECK(mallocs == 0);
 }
 
 TEST_CASE("the DQN update lowers its TD loss on a fixed minibatch") {
