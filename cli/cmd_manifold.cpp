@@ -45,15 +45,12 @@ void add_manifold_command(CLI::App& app) {
     const std::string out = args->out.empty() ? args->run + "/manifold" : args->out;
     rl::SavedAgent saved = rl::restore_run(args->run);
     const nlohmann::json m = rl::write_manifold(saved, request, out);
+    double mean_return = 0;
+    for (double r : m["returns"]) mean_return += r / double(m["returns"].size());
     std::printf("%s %s %s: %d episodes (mean return %.2f), h of width %d; wrote %s/manifold.csv "
                 "and manifold.json\n",
                 m["env"].get<std::string>().c_str(), m["algorithm"].get<std::string>().c_str(),
-                m["variant"].get<std::string>().c_str(), request.episodes,
-                [&] {
-                  double s = 0;
-                  for (double r : m["returns"]) s += r;
-                  return s / double(m["returns"].size());
-                }(),
+                m["variant"].get<std::string>().c_str(), request.episodes, mean_return,
                 m["k"].get<int>(), out.c_str());
     if (!args->no_plots) run_plot_script("manifold", "plot_manifold.py", out);
   });
