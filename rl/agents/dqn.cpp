@@ -172,7 +172,7 @@ RunSpec run_spec(const DqnExperiment& c, uint64_t seed) {
   const DqnSchedule s = schedule(c);
   const nlohmann::json followed = {{"learning_starts", s.learning_starts},
                                    {"epsilon_anneal_time", s.epsilon_anneal_time}};
-  return {"dqn", c.to_json(), seed, c.run, c.network, followed};
+  return {"dqn", c.to_json(), seed, c.run, c.network, followed, DqnExperiment{}.to_json()};
 }
 }  // namespace
 

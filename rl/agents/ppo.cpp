@@ -404,7 +404,7 @@ RunSpec run_spec(const PpoExperiment& c, uint64_t seed) {
   const int64_t iterations = (c.run.total_timesteps + rollout - 1) / rollout;
   const nlohmann::json followed = {
       {"rollout", rollout}, {"iterations", iterations}, {"env_steps", iterations * rollout}};
-  return {"ppo", c.to_json(), seed, c.run, c.network, followed};
+  return {"ppo", c.to_json(), seed, c.run, c.network, followed, PpoExperiment{}.to_json()};
 }
 }  // namespace
 

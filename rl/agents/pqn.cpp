@@ -207,7 +207,7 @@ RunSpec run_spec(const PqnExperiment& c, uint64_t seed) {
       {"env_steps", iterations * rollout},
       {"epsilon_decay_iterations", int64_t(c.algo.epsilon_decay * double(iterations))},
       {"gradient_steps", iterations * c.algo.num_epochs * c.algo.num_minibatches}};
-  return {"pqn", c.to_json(), seed, c.run, c.network, followed};
+  return {"pqn", c.to_json(), seed, c.run, c.network, followed, PqnExperiment{}.to_json()};
 }
 }  // namespace
 

@@ -20,6 +20,25 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The files of a run; their presence means the directory already holds one.
 constexpr const char* kRunFiles[] = {"config.json", "metrics.csv", "eval_episodes.csv",
                                      "summary.json", "checkpoint/state.ckpt"};
+
+// The first key whose value differs between a checkpoint's config and this run's, as
+// "key: checkpoint V, this run W" (empty if none). A key the checkpoint does not record was
+// added after the build that wrote it, which ran with the key's default.
+std::string config_difference(const nlohmann::json& saved, const RunSpec& spec) {
+  for (auto it = spec.config.begin(); it != spec.config.end(); ++it) {
+    const bool recorded = saved.contains(it.key());
+    const nlohmann::json& was = recorded ? saved.at(it.key()) : spec.defaults.value(it.key(),
+                                                                                   nlohmann::json());
+    if (was != it.value())
+      return it.key() + ": checkpoint " + (recorded ? was.dump() : "(not recorded; default " +
+                                                                       was.dump() + ")") +
+             ", this run " + it.value().dump();
+  }
+  for (auto it = saved.begin(); it != saved.end(); ++it)
+    if (!spec.config.contains(it.key()))
+      return it.key() + ": checkpoint " + it.value().dump() + ", unknown to this build";
+  return "";
+}
 }  // namespace
 
 Run::Run(RunSpec spec, TrainOptions options)
@@ -182,10 +201,18 @@ void Run::load_checkpoint(Agent& agent) {
   std::string config;
   uint64_t seed = 0;
   ar("config", config)("seed", seed);
-  if (config != spec_.config.dump() || seed != spec_.seed)
+  const nlohmann::json saved = nlohmann::json::parse(config, nullptr, /*allow_exceptions=*/false);
+  if (!saved.is_object())
+    throw RunError("the checkpoint in " + opt_.out_dir + " records a config that is not a JSON "
+                   "object; the file is damaged");
+  std::string difference = config_difference(saved, spec_);
+  if (difference.empty() && seed != spec_.seed)
+    difference = "seed: checkpoint " + std::to_string(seed) + ", this run " +
+                 std::to_string(spec_.seed);
+  if (!difference.empty())
     throw InputError("the checkpoint in " + opt_.out_dir + " was written by a different config "
-                     "or seed; refusing to resume (rerun with the flags that started it, or "
-                     "start a fresh run directory)");
+                     "or seed (" + difference + "); refusing to resume (rerun with the flags "
+                     "that started it, or start a fresh run directory)");
   archive_counters(ar);
   ar("agent", agent);
   ar.expect_end();

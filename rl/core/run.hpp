@@ -58,6 +58,8 @@ struct RunSpec {
   NetworkConfig network;
   nlohmann::json schedule;  // the agent's schedules in env steps, as followed; config.json's
                             // "schedule" (none if empty)
+  nlohmann::json defaults;  // the flat config of a default-constructed experiment: the value of
+                            // each key that the checkpoint of an older build does not record
 };
 
 class Run {

@@ -85,13 +85,13 @@ template <typename E, typename A>
 TrainResult train_agent(const E& c, uint64_t seed, const TrainOptions& options) {
   validate(c);
   A agent(c, seed);  // first: an env the agent refuses leaves the run directory alone
-  Run run(RunSpec{A::kName, c.to_json(), seed, c.run, c.network, {}}, options);
+  Run run(RunSpec{A::kName, c.to_json(), seed, c.run, c.network, {}, E{}.to_json()}, options);
   return run.train(agent);
 }
 template <typename E, typename A>
 SavedAgent restore_agent(const E& c, uint64_t seed, const std::string& run_dir) {
   validate(c);
-  return restore_agent(RunSpec{A::kName, c.to_json(), seed, c.run, c.network, {}},
+  return restore_agent(RunSpec{A::kName, c.to_json(), seed, c.run, c.network, {}, E{}.to_json()},
                        std::make_unique<A>(c, seed), run_dir);
 }
 // The entry of such an agent class: agent_entry<Experiment, MyAgent>().

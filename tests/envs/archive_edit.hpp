@@ -71,4 +71,22 @@ std::string with_field(std::string bytes, std::string_view path, T value, size_t
   return bytes;
 }
 
+// bytes with the bytes field at `path` holding value instead (its count and the payload length
+// in the header adjusted), checksum recomputed: a checkpoint as another build would write it.
+inline std::string with_bytes_field(std::string bytes, std::string_view path,
+                                    std::string_view value) {
+  constexpr size_t kLengthAt = 8 + 4;  // after the magic and the version
+  const size_t start = archive_element(bytes, path, 0, 1);
+  uint64_t count = 0, length = 0;
+  std::memcpy(&count, bytes.data() + start - sizeof count, sizeof count);
+  std::memcpy(&length, bytes.data() + kLengthAt, sizeof length);
+  bytes.replace(start, size_t(count), value);
+  length = length - count + value.size();
+  count = value.size();
+  std::memcpy(bytes.data() + start - sizeof count, &count, sizeof count);
+  std::memcpy(bytes.data() + kLengthAt, &length, sizeof length);
+  reseal(bytes);
+  return bytes;
+}
+
 }  // namespace orthorl::test

@@ -10,6 +10,7 @@
 #include "tensor/archive.hpp"
 #include "run_compare.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tests/envs/archive_edit.hpp"
 #include "tests/scratch.hpp"
 
 using namespace orthorl;
@@ -162,6 +163,49 @@ TEST_CASE("resume refuses a missing checkpoint and a checkpoint of another confi
   c.algo.lr = 1e-3;
   CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume), doctest::Contains("different config"),
                        InputError);
+}
+
+TEST_CASE("resume takes a checkpoint of an older build, whose config lacks the keys added since") {
+  DqnExperiment c = tiny_config();
+  const std::string dir = tmpdir("older"), full = tmpdir("older-full");
+  TrainOptions stop{dir};
+  stop.stop_at_steps = 1500;
+  train_dqn(c, 0, stop);
+  // The checkpoint as a build without the key encoder_layer_norm (at its default here) wrote it.
+  const std::string path = dir + "/checkpoint/state.ckpt";
+  const std::string today = read_file(path);
+  std::string config;
+  Archive::load(path)("config", config);
+  nlohmann::json saved = nlohmann::json::parse(config);
+  REQUIRE(saved.at("encoder_layer_norm") == false);
+  saved.erase("encoder_layer_norm");
+  const auto write_config = [&](const nlohmann::json& config) {
+    atomic_write_file(path, test::with_bytes_field(today, "config", config.dump()));
+  };
+  TrainOptions resume{dir};
+  resume.resume = true;
+  SUBCASE("the key at its default: resumed, to the bytes of an uninterrupted run") {
+    write_config(saved);
+    train_dqn(c, 0, resume);
+    train_dqn(c, 0, {full});
+    CHECK(read_file(dir + "/eval_episodes.csv") == read_file(full + "/eval_episodes.csv"));
+  }
+  SUBCASE("the key away from its default: refused, naming it") {
+    write_config(saved);
+    c.network.encoder_layer_norm = true;
+    CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume),
+                         doctest::Contains("encoder_layer_norm: checkpoint (not recorded; default "
+                                           "false), this run true"),
+                         InputError);
+  }
+  SUBCASE("a key this build does not know: refused, naming it") {
+    saved["encoder_layer_norm"] = false;
+    saved["retired_key"] = 3;
+    write_config(saved);
+    CHECK_THROWS_WITH_AS(train_dqn(c, 0, resume),
+                         doctest::Contains("retired_key: checkpoint 3, unknown to this build"),
+                         InputError);
+  }
 }
 
 TEST_CASE("a diverging loss stops the run naming the step and keeps the last good checkpoint") {
