@@ -15,6 +15,7 @@
 #include "cli/commands.hpp"
 #include "envs/checker.hpp"
 #include "envs/minatar/minatar_env.hpp"
+#include "envs/mujoco/mujoco_env.hpp"
 #include "envs/random_policy.hpp"
 #include "envs/registry.hpp"
 #include "envs/trace.hpp"
@@ -61,13 +62,35 @@ void run_list() {
 struct TraceArgs {
   EnvArgs env;
   std::vector<double> state;
+  std::vector<double> qpos, qvel;
   std::vector<double> actions;
   uint64_t seed = 0;
 };
 
+// The state set after the reset row: --state, or a MuJoCo task's --qpos and --qvel (its
+// set_state then zeroes the solver's warm start, as Gymnasium's set_state does).
+std::vector<double> initial_state(const TraceArgs& a, const envs::Env& env) {
+  if (a.qpos.empty() && a.qvel.empty()) return a.state;
+  const auto* m = dynamic_cast<const envs::MujocoEnv*>(&env);
+  if (!m)
+    throw InputError("env trace: --qpos and --qvel are for MuJoCo tasks; " + a.env.id +
+                     " takes --state");
+  if (!a.state.empty())
+    throw InputError("env trace: --state and --qpos/--qvel given together; give one of them");
+  const size_t nq = size_t(m->model().nq), nv = size_t(m->model().nv);
+  if (a.qpos.size() != nq || a.qvel.size() != nv)
+    throw InputError("env trace: " + a.env.id + " takes --qpos of " + std::to_string(nq) +
+                     " values and --qvel of " + std::to_string(nv) + "; got " +
+                     std::to_string(a.qpos.size()) + " and " + std::to_string(a.qvel.size()));
+  std::vector<double> state = a.qpos;
+  state.insert(state.end(), a.qvel.begin(), a.qvel.end());
+  return state;
+}
+
 void run_trace(const TraceArgs& a) {
   // The actions as indices or as the floats of Box actions, as the env's action space takes them.
   const envs::EnvPtr env = a.env.make();
+  const std::vector<double> state = initial_state(a, *env);
   std::vector<envs::TraceStep> steps;
   if (env->action_space().kind == envs::Space::Kind::kDiscrete) {
     std::vector<int> indices;
@@ -80,10 +103,10 @@ void run_trace(const TraceArgs& a) {
       }
       indices.push_back(int(v));
     }
-    steps = envs::trace(*env, a.state, indices, a.seed);
+    steps = envs::trace(*env, state, indices, a.seed);
   } else {
     const std::vector<float> floats(a.actions.begin(), a.actions.end());
-    steps = envs::trace(*env, a.state, floats, a.seed);
+    steps = envs::trace(*env, state, floats, a.seed);
   }
   for (const envs::TraceStep& s : steps) std::printf("%s\n", envs::to_json(s).c_str());
 }
@@ -338,7 +361,12 @@ void add_env_command(CLI::App& app) {
       "one JSON line for reset(seed) (t = 0), then one per step; --state applies after it");
   add_env_args(tr, trace->env);
   tr->add_option("--state", trace->state,
-                 "internal state v1,v2,... set after the reset row (classic control)")
+                 "internal state v1,v2,... set after the reset row (classic control; a MuJoCo "
+                 "task's qpos, qvel and optionally qacc_warmstart)")
+      ->delimiter(',');
+  tr->add_option("--qpos", trace->qpos, "a MuJoCo task's qpos (nq values) set after the reset row")
+      ->delimiter(',');
+  tr->add_option("--qvel", trace->qvel, "a MuJoCo task's qvel (nv values), with --qpos")
       ->delimiter(',');
   tr->add_option("--actions", trace->actions,
                  "actions a1,a2,...: indices, or a Box action's floats one action after another")

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "envs/mujoco/mujoco_env.hpp"
 #include "tensor/error.hpp"
 
 namespace orthorl::envs {
@@ -33,6 +34,18 @@ void append_array(std::string& out, const std::vector<T>& xs) {
   out += ']';
 }
 
+// A MuJoCo task's qpos, qvel and last info into s; nothing for other envs.
+void record_physics(const Env& env, TraceStep& s) {
+  const auto* m = dynamic_cast<const MujocoEnv*>(&env);
+  if (!m) return;
+  const mjData& d = m->data();
+  s.qpos.assign(d.qpos, d.qpos + m->model().nq);
+  s.qvel.assign(d.qvel, d.qvel + m->model().nv);
+  s.info.clear();
+  if (s.t > 0)
+    for (const InfoItem& item : m->info()) s.info.emplace_back(item.name, item.value);
+}
+
 // The steps of a trace whose actions are checked: action_of(t) for t in [0, count).
 template <typename ActionOf>
 std::vector<TraceStep> run(Env& env, std::span<const double> state, size_t count,
@@ -50,7 +63,13 @@ std::vector<TraceStep> run(Env& env, std::span<const double> state, size_t count
   std::vector<TraceStep> steps(1);
   if (exposes_state) steps[0].state = env.state();
   steps[0].obs = obs;
-  if (!state.empty()) env.set_state(state);
+  record_physics(env, steps[0]);
+  // The state is the user's: one the env refuses is bad input.
+  try {
+    if (!state.empty()) env.set_state(state);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
   // One row per step until the actions run out or the episode ends.
   for (size_t t = 0; t < count; ++t) {
     TraceStep s;
@@ -58,6 +77,7 @@ std::vector<TraceStep> run(Env& env, std::span<const double> state, size_t count
     s.result = env.step(action_of(t), obs);
     if (exposes_state) s.state = env.state();
     s.obs = obs;
+    record_physics(env, s);
     steps.push_back(std::move(s));
     if (steps.back().result.done()) break;
   }
@@ -104,6 +124,19 @@ std::string to_json(const TraceStep& step) {
   out += step.result.terminated ? "true" : "false";
   out += ", \"truncated\": ";
   out += step.result.truncated ? "true" : "false";
+  if (!step.qpos.empty()) {
+    out += ", \"qpos\": ";
+    append_array(out, step.qpos);
+    out += ", \"qvel\": ";
+    append_array(out, step.qvel);
+    out += ", \"info\": {";
+    for (size_t i = 0; i < step.info.size(); ++i) {
+      out += (i ? ", \"" : "\"") + step.info[i].first + "\": ";
+      append_number(out, step.info[i].second);
+    }
+    out += "}, \"unstable\": ";
+    out += step.result.unstable ? "true" : "false";
+  }
   out += '}';
   return out;
 }

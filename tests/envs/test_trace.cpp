@@ -92,7 +92,7 @@ TEST_CASE("env trace refuses an action outside the space before stepping, and ba
                        "Discrete(2)",
                        orthorl::InputError);
   CHECK_THROWS_AS(trace(env, std::vector<double>{0, 0}, std::vector<int>{1}),
-                  std::invalid_argument);
+                  orthorl::InputError);
 }
 
 TEST_CASE("env trace of an env that keeps its state private writes an empty state") {
@@ -104,7 +104,7 @@ TEST_CASE("env trace of an env that keeps its state private writes an empty stat
   const nlohmann::json j = nlohmann::json::parse(to_json(steps[0]));
   CHECK(j["state"].empty());
   CHECK(j["obs"].size() == 2);
-  CHECK_THROWS_AS(trace(env, std::vector<double>{1.0}, std::vector<int>{0}), std::invalid_argument);
+  CHECK_THROWS_AS(trace(env, std::vector<double>{1.0}, std::vector<int>{0}), orthorl::InputError);
 }
 
 TEST_CASE("env trace of a Box action space takes one action of numel floats after another") {
