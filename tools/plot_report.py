@@ -10,6 +10,10 @@ into SWEEP_DIR, one panel per env (per env and setting for a sweep with --grid):
   effective_rank.png    IQM effective rank k_eff of h over env steps (the normalised rank times
                         the bottleneck width, log scale), 95% CI bands: fixed-k variants sit
                         near their own k instead of all at 1
+  feature_norms.png     IQM mean ||h|| (the heads' input; z for the baseline) of the
+                        evaluation's features over env steps, log scale, 95% CI bands: a fixed
+                        Gaussian B lets it grow where an orthonormal one does not (only when
+                        the runs record it)
 Needs matplotlib (Debian: python3-matplotlib): when the python3 on PATH lacks it, the script
 re-runs itself under Debian's /usr/bin/python3 (tools/plotting.py). Exit status 3 when no
 matplotlib is found, 2 for a directory without report.json.
@@ -53,7 +57,7 @@ def title(cell):
 
 
 def styles(curves):
-    """Baseline black; fixed variants along a colour map by k; other projections dashed."""
+    """Baseline black; variants along a colour map by k; trainable dashed, gaussian dotted."""
     ks = sorted({c["k"] for c in curves if c["k"] is not None})
     cmap = plt.get_cmap("viridis")
     out = {}
@@ -62,9 +66,8 @@ def styles(curves):
             out[c["variant"]] = dict(color="black", linestyle="-", linewidth=2.0)
             continue
         shade = ks.index(c["k"]) / max(1, len(ks) - 1)
-        dashed = c["projection"] != "fixed"
-        out[c["variant"]] = dict(color=cmap(0.9 * shade), linestyle="--" if dashed else "-",
-                                 linewidth=1.5)
+        line = {"fixed": "-", "trainable": "--", "gaussian": ":"}.get(c["projection"], "-.")
+        out[c["variant"]] = dict(color=cmap(0.9 * shade), linestyle=line, linewidth=1.5)
     return out
 
 
@@ -73,8 +76,9 @@ def panels(n):
     return fig, axes[0]
 
 
-def plot_curves(report, key, ylabel, path, ylim=None, scale=None):
-    """One panel per cell; scale(c) multiplies a curve's values (and sets a log2 axis)."""
+def plot_curves(report, key, ylabel, path, ylim=None, scale=None, log=False):
+    """One panel per cell; scale(c) multiplies a curve's values (and sets a log2 axis); log
+    sets a log10 axis."""
     grid = cells(report)
     fig, axes = panels(len(grid))
     for ax, cell in zip(axes, grid):
@@ -96,6 +100,8 @@ def plot_curves(report, key, ylabel, path, ylim=None, scale=None):
             ax.set_ylim(*ylim)
         if scale:
             ax.set_yscale("log", base=2)
+        if log:
+            ax.set_yscale("log")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
@@ -111,6 +117,11 @@ def plot_effective_rank(report, path):
     else:
         plot_curves(report, "normalized_effective_rank", "IQM normalised effective rank", path,
                     ylim=(0, 1.05))
+
+
+def has_feature_norms(report):
+    """Whether some curve has a finite ||h|| (runs of older builds do not record it)."""
+    return any(x is not None for c in report["curves"] for x in c.get("h_norm", {}).get("iqm", []))
 
 
 def plot_final_vs_k(report, path):
@@ -164,8 +175,8 @@ def plot_final_vs_k(report, path):
 def main(argv):
     parser = argparse.ArgumentParser(
         prog="plot_report.py", description=__doc__.split("\n")[0],
-        epilog="Writes learning_curves.png, final_iqm_vs_k.png and effective_rank.png into "
-               "SWEEP_DIR.")
+        epilog="Writes learning_curves.png, final_iqm_vs_k.png, effective_rank.png and "
+               "feature_norms.png into SWEEP_DIR.")
     parser.add_argument("sweep", metavar="SWEEP_DIR",
                         help="a sweep directory holding report.json (from `orthorl report`)")
     sweep = parser.parse_args(argv[1:]).sweep
@@ -182,7 +193,11 @@ def main(argv):
          lambda p: plot_curves(report, "eval_return", "IQM eval return", p)),
         ("final_iqm_vs_k.png", lambda p: plot_final_vs_k(report, p)),
         ("effective_rank.png", lambda p: plot_effective_rank(report, p)),
+        ("feature_norms.png",
+         lambda p: plot_curves(report, "h_norm", "IQM mean ||h|| (log)", p, log=True)),
     ]:
+        if name == "feature_norms.png" and not has_feature_norms(report):
+            continue
         # Draw into a temporary file, then rename: never a torn PNG.
         path = os.path.join(sweep, name)
         tmp = path + ".tmp.%d.png" % os.getpid()

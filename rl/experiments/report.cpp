@@ -31,6 +31,8 @@ struct RunData {
   std::vector<double> env_steps;    // (T)
   std::vector<double> eval_return;  // (T) eval_return_mean
   std::vector<double> rank;         // (T) normalized_effective_rank
+  std::vector<double> z_norm;       // (T) mean ||z|| of the evaluation's features (NaN when
+  std::vector<double> h_norm;       // (T) and ||h||; metrics.csv lacks the columns: older runs)
   int width = 0;                    // summary.json's k, the bottleneck width (D for the
                                     // baseline); 0 when it does not say
 };
@@ -132,6 +134,12 @@ void read_metrics(const std::string& path, RunData& run) {
   };
   const size_t steps = column("env_steps"), ret = column("eval_return_mean"),
                rank = column("normalized_effective_rank");
+  // The feature norms came later than the other columns: a run without them has NaN there.
+  const auto optional_column = [&](std::string_view name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? std::optional<size_t>() : size_t(it - header.begin());
+  };
+  const std::optional<size_t> z_norm = optional_column("z_norm"), h_norm = optional_column("h_norm");
   for (size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string_view> cells = split(lines[i], ',');
     ORTHORL_CHECK_INPUT(cells.size() == header.size(),
@@ -141,6 +149,8 @@ void read_metrics(const std::string& path, RunData& run) {
     run.env_steps.push_back(parse_cell(cells[steps], path, int(i + 1)));
     run.eval_return.push_back(parse_cell(cells[ret], path, int(i + 1)));
     run.rank.push_back(parse_cell(cells[rank], path, int(i + 1)));
+    run.z_norm.push_back(z_norm ? parse_cell(cells[*z_norm], path, int(i + 1)) : kNaN);
+    run.h_norm.push_back(h_norm ? parse_cell(cells[*h_norm], path, int(i + 1)) : kNaN);
   }
 }
 
@@ -481,7 +491,7 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
     report.k_min.push_back(std::move(m));
   }
 
-  // Learning and effective-rank curves per (env, variant).
+  // Learning, effective-rank and feature-norm curves per (env, variant).
   BootstrapOptions curve_options = options.bootstrap;
   curve_options.resamples = options.curve_resamples;
   json curves = json::array();
@@ -497,7 +507,9 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
          {"n_seeds", g.runs.size()},
          {"env_steps", g.runs[0].env_steps},
          {"eval_return", curve_json(curve(g, &RunData::eval_return, curve_options))},
-         {"normalized_effective_rank", curve_json(curve(g, &RunData::rank, curve_options))}});
+         {"normalized_effective_rank", curve_json(curve(g, &RunData::rank, curve_options))},
+         {"z_norm", curve_json(curve(g, &RunData::z_norm, curve_options))},
+         {"h_norm", curve_json(curve(g, &RunData::h_norm, curve_options))}});
   }
 
   // The three files.

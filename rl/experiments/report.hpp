@@ -6,9 +6,10 @@
 //   - the final score of each seed: summary.json's final_eval_return;
 //   - the table row: IQM over seeds with its stratified-bootstrap percentile interval
 //     (rl/statistics.hpp; one task per row, so the strata are trivial);
-//   - learning curves: at each metrics.csv row, the IQM and interval of eval_return_mean and of
-//     normalized_effective_rank over seeds (the runs of a variant must share their env_steps
-//     column; a point where some seed has no finite value is left out, null in the JSON).
+//   - learning curves: at each metrics.csv row, the IQM and interval of eval_return_mean, of
+//     normalized_effective_rank and of the feature norms z_norm and h_norm over seeds (the runs
+//     of a variant must share their env_steps column; a point where some seed has no finite
+//     value is left out, null in the JSON, as are the norms of runs that predate them).
 // Per env (and per --grid setting: "<variant>+<setting>" directories, one row and one k_min
 // per setting), k_min over the "fixed-k<k>" variants against that env's "none" baseline
 // (rl/statistics.hpp states the rule, with its handling of negative returns).

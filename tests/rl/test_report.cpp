@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -193,6 +194,9 @@ TEST_CASE("report writes report.json, scores_rliable.json and report.md that par
   CHECK(c["normalized_effective_rank"]["iqm"][0].is_null());
   CHECK(c["normalized_effective_rank"]["iqm"][1].is_number());
   CHECK(c["eval_return"]["ci_low"][0].get<double>() <= c["eval_return"]["iqm"][0].get<double>());
+  // The feature norms' curves: the runs' z_norm 2 and h_norm 1 at every point.
+  CHECK(c["z_norm"]["iqm"] == json({2.0, 2.0, 2.0}));
+  CHECK(c["h_norm"]["iqm"] == json({1.0, 1.0, 1.0}));
   // Each curve names its bottleneck width, so that a plot can turn the normalised rank back
   // into k_eff: a variant's k, and for the baseline what its summaries say (D).
   for (const json& curve : rep["curves"])
@@ -222,6 +226,25 @@ TEST_CASE("the same sweep and options give the same report bytes") {
   const std::string first = read_file(dir.str() + "/report.json");
   write_report(dir.str(), fast_options());
   CHECK(read_file(dir.str() + "/report.json") == first);
+}
+
+TEST_CASE("report reads runs that predate the feature-norm columns, their norms null") {
+  TempDir dir("older");
+  write_run(dir.str(), "CartPole-v1", "none", 0, 500);
+  write_run(dir.str(), "CartPole-v1", "none", 1, 490);
+  // Seed 1 as an older build wrote it: metrics.csv without z_norm and h_norm, the last columns.
+  const std::string path = run_dir(dir.str(), "CartPole-v1", "none", 1) + "/metrics.csv";
+  std::string older, line;
+  std::istringstream rows(read_file(path));
+  while (std::getline(rows, line)) older += line.substr(0, line.rfind(',', line.rfind(',') - 1)) + "\n";
+  REQUIRE(older.find("h_norm") == std::string::npos);
+  write_text(path, older);
+  write_report(dir.str(), fast_options());
+  const json rep = json::parse(read_file(dir.str() + "/report.json"));
+  const json& c = rep["curves"][0];
+  CHECK(near(c["eval_return"]["iqm"][2].get<double>(), 495));
+  CHECK(c["h_norm"]["iqm"] == json({nullptr, nullptr, nullptr}));
+  CHECK(c["z_norm"]["iqm"] == json({nullptr, nullptr, nullptr}));
 }
 
 TEST_CASE("report refuses a missing, empty or unfinished sweep directory, naming the path") {
