@@ -10,10 +10,20 @@ template <typename T>
 double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm) {
   ORTHORL_CHECK(max_norm > 0,
                 "clip_grad_norm: max_norm must be > 0, got " + std::to_string(max_norm));
+  // Eight running sums, element i of a parameter into sum i mod 8, then the sums in order: a
+  // fixed order that does not wait for each addition before the next (one sum would).
+  constexpr int kLanes = 8;
+  double lanes[kLanes] = {};
+  for (ParamT<T>* p : params) {
+    if (!p->trainable) continue;
+    const T* g = p->grad.data();
+    const int64_t n = p->grad.numel(), whole = n - n % kLanes;
+    for (int64_t i = 0; i < whole; i += kLanes)
+      for (int j = 0; j < kLanes; ++j) lanes[j] += double(g[i + j]) * double(g[i + j]);
+    for (int64_t i = whole; i < n; ++i) lanes[i - whole] += double(g[i]) * double(g[i]);
+  }
   double sq = 0;
-  for (ParamT<T>* p : params)
-    if (p->trainable)
-      for (int64_t i = 0; i < p->grad.numel(); ++i) sq += double(p->grad[i]) * p->grad[i];
+  for (const double lane : lanes) sq += lane;
   const double norm = std::sqrt(sq);
   const double scale = max_norm / (norm + 1e-6);
   if (scale < 1.0)
