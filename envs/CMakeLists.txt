@@ -22,14 +22,15 @@ add_library(orthorl_envs
   mujoco/half_cheetah.cpp
   mujoco/planar_walker.cpp
   mujoco/hopper.cpp
-  mujoco/walker2d.cpp)
+  mujoco/walker2d.cpp
+  mujoco/humanoid.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor mujoco::mujoco)
 # MuJoCo's model files are read from the source tree, from any working directory.
 set_source_files_properties(mujoco/mujoco_model.cpp PROPERTIES
   COMPILE_DEFINITIONS ORTHORL_MUJOCO_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/mujoco/assets")
-# Classic control must match Gymnasium bit for bit: no FMA contraction.
-set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp PROPERTIES
+# Classic control and Humanoid's reward sums must match NumPy's arithmetic: no FMA contraction.
+set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp mujoco/humanoid.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
 # CartPole's four Euler updates stay scalar: packed into one 4-wide add they make the next step's
 # theta, and so its sin and cos, wait for this step's x_dot at the end of the longest chain, and

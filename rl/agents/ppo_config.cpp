@@ -68,6 +68,28 @@ PpoExperiment ppo_mujoco_defaults(const std::string& env) {
   return c;
 }
 
+PpoExperiment ppo_humanoid_defaults() {
+  // HalfCheetah's preset with the table's Humanoid column where it differs: unroll 10,
+  // gamma 0.97, reward scaling 0.1 (update epochs 8, minibatches 32, entropy 1e-3, GAE 0.95,
+  // clip 0.3, lr 3e-4 annealed and the network are the same). Action repeat 1 and episode
+  // length 1000 are Humanoid-v4's own frame skip and time limit. k = 18 is the paper's
+  // recovering k for Humanoid (its Table "Bottleneck dimensions used for the representative
+  // learning curves").
+  PpoExperiment c = ppo_mujoco_defaults("Humanoid-v4");
+  PpoConfig& a = c.algo;
+  a.num_steps = 10;
+  a.gamma = 0.97;
+  a.reward_scaling = 0.1;
+  c.network.k = 18;
+  // The run, scaled down as HalfCheetah's: 128 envs x 10 steps keep the minibatches at 40 rows
+  // (1,280 rows in 32), so every sample is used 8 times as in the table's 2048 x 10 / 32. A
+  // Humanoid step costs about three HalfCheetah steps and its observation is 22 times longer,
+  // so the budget is 1M steps, CleanRL's anchor, as for HalfCheetah.
+  c.run.num_envs = 128;
+  c.run.total_timesteps = 1'000'000;
+  return c;
+}
+
 namespace {
 std::string num(double v) { return format_number(v); }
 

@@ -91,6 +91,10 @@ PpoExperiment ppo_defaults(const std::string& env = "Breakout-MinAtar");
 // ppo_config.cpp.
 PpoExperiment ppo_mujoco_defaults(const std::string& env = "HalfCheetah-v4");
 
+// The same table's Humanoid column for Humanoid-v4, scaled as ppo_mujoco_defaults; the values
+// and why in ppo_config.cpp.
+PpoExperiment ppo_humanoid_defaults();
+
 // Range checks of every part; InputError naming the key, its value and what is accepted.
 void validate(const PpoExperiment& c);
 // What makes the run other than asked (one sentence each; empty if nothing): a budget below
