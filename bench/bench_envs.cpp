@@ -7,6 +7,10 @@
 // BM_MjStep_raw/<id>: for each MuJoCo task, the physics alone on the same model: ctrl from the
 // same random actions, mj_step frame_skip times and mj_rnePostConstraint once, with no reset
 // (BM_Env_step/<id> over it is the wrapper's cost, resets included).
+// BM_MjStep_episodes/<id>: the same physics along the env's own episodes: where the env's
+// episodes end (Hopper, Walker2d and Humanoid fall within tens of random steps) the raw loop
+// restarts from the states the env's resets left, so that BM_Env_step/<id> over it compares the
+// same mix of airborne and fallen steps, instead of a body that lies on the floor for good.
 // BM_ForkJoin_openmp: one two-thread `omp parallel for` over 64 items that each store one int,
 // the fixed cost of a parallel vector step. BM_RoundTrip: one cache-line round trip between two
 // threads, the floor under any fork and join.
@@ -107,6 +111,48 @@ void BM_MjStep_raw(benchmark::State& state, const std::string& id) {
   state.SetItemsProcessed(int64_t(state.iterations()));
 }
 
+void BM_MjStep_episodes(benchmark::State& state, const std::string& id) {
+  // Set up: the env steps the actions from reset(0) as BM_Env_step does, recording before which
+  // step it reset and the qpos and qvel each reset left.
+  const envs::EnvPtr made = envs::make(id);
+  auto& env = dynamic_cast<envs::MujocoEnv&>(*made);
+  std::vector<float> obs(env.observation_space().numel());
+  const std::vector<float> actions = draw_floats(env.action_space(), kActionRows);
+  const mjModel* m = &env.model();
+  const int nu = m->nu, nq = m->nq, nv = m->nv, frame_skip = env.frame_skip();
+  std::vector<std::vector<double>> starts(kActionRows);  // empty: no reset before step r
+  const auto record_start = [&](size_t r) {
+    starts[r].assign(env.data().qpos, env.data().qpos + nq);
+    starts[r].insert(starts[r].end(), env.data().qvel, env.data().qvel + nv);
+  };
+  env.reset(0, obs);
+  record_start(0);
+  for (size_t r = 0; r + 1 < kActionRows; ++r)
+    if (env.step(std::span<const float>(actions).subspan(r * nu, nu), obs).done()) {
+      env.reset(std::nullopt, obs);
+      record_start(r + 1);
+    }
+  // Timed: the same actions on raw data, restarting where the env reset as its reset does
+  // (mj_resetData, qpos and qvel, mj_forward), each cycle of the actions from the first start.
+  const envs::DataPtr d = envs::make_data(*m);
+  size_t i = 0;
+  for (auto _ : state) {
+    const size_t r = i++ & (kActionRows - 1);
+    if (!starts[r].empty()) {
+      mj_resetData(m, d.get());
+      std::copy(starts[r].begin(), starts[r].begin() + nq, d->qpos);
+      std::copy(starts[r].begin() + nq, starts[r].end(), d->qvel);
+      mj_forward(m, d.get());
+    }
+    for (int j = 0; j < nu; ++j) d->ctrl[j] = actions[r * nu + j];
+    for (int k = 0; k < frame_skip; ++k) mj_step(m, d.get());
+    mj_rnePostConstraint(m, d.get());
+    benchmark::DoNotOptimize(d->qpos);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+
 // Timed: one vector step (64 env steps with autoreset) per iteration with row r of actions.
 template <typename T>
 void time_vector_steps(benchmark::State& state, envs::VectorEnv& v, const std::vector<T>& actions,
@@ -182,6 +228,9 @@ int main(int argc, char** argv) {
   for (const std::string& id : envs::registered_ids())
     if (dynamic_cast<envs::MujocoEnv*>(envs::make(id).get()))
       benchmark::RegisterBenchmark(("BM_MjStep_raw/" + id).c_str(), BM_MjStep_raw, id);
+  for (const std::string& id : envs::registered_ids())
+    if (dynamic_cast<envs::MujocoEnv*>(envs::make(id).get()))
+      benchmark::RegisterBenchmark(("BM_MjStep_episodes/" + id).c_str(), BM_MjStep_episodes, id);
   for (const std::string& id : envs::registered_ids())
     for (const auto& [name, threads, above] :
          {std::tuple{"threads:1", 1, envs::VectorEnv::kParallelAbove},
