@@ -18,11 +18,13 @@ add_library(orthorl_envs
   minatar/space_invaders.cpp
   minatar/seaquest.cpp
   mujoco/mujoco_model.cpp
+  mujoco/mujoco_options.cpp
   mujoco/mujoco_env.cpp
   mujoco/half_cheetah.cpp
   mujoco/planar_walker.cpp
   mujoco/hopper.cpp
-  mujoco/walker2d.cpp)
+  mujoco/walker2d.cpp
+  mujoco/reacher.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor mujoco::mujoco)
 # MuJoCo's model files are read from the source tree, from any working directory.

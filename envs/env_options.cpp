@@ -1,6 +1,9 @@
 #include "envs/env_options.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 
 #include "tensor/error.hpp"
 
@@ -42,6 +45,25 @@ void EnvOptions::check_keys(const std::string& env_id,
     for (std::string_view k : accepted) keys += (keys.empty() ? "" : ", ") + std::string(k);
     throw InputError("unknown env option '" + key + "' for " + env_id + "; accepted: " + keys);
   }
+}
+
+void bad_option(const std::string& key, const std::string& value, const char* accepted) {
+  throw InputError("env option " + key + "=" + value + ": expected " + accepted);
+}
+
+double option_number(const std::string& key, const std::string& value, const char* accepted) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    bad_option(key, value, accepted);
+  return v;
+}
+
+int option_count(const std::string& key, const std::string& value, int low, const char* accepted) {
+  const double n = option_number(key, value, accepted);
+  if (!(n >= low && n <= 2e9 && n == std::floor(n))) bad_option(key, value, accepted);
+  return int(n);
 }
 
 }  // namespace orthorl::envs

@@ -28,4 +28,13 @@ struct EnvOptions {
   void check_keys(const std::string& env_id, std::span<const std::string_view> accepted) const;
 };
 
+// The value parsers the families share. Each throws InputError "env option key=value: expected
+// <accepted>" on a bad value.
+[[noreturn]] void bad_option(const std::string& key, const std::string& value,
+                             const char* accepted);
+// A finite number, the whole value read.
+double option_number(const std::string& key, const std::string& value, const char* accepted);
+// A whole number in [low, 2e9].
+int option_count(const std::string& key, const std::string& value, int low, const char* accepted);
+
 }  // namespace orthorl::envs

@@ -7,6 +7,8 @@
 #include "envs/minatar/minatar_options.hpp"
 #include "envs/mujoco/half_cheetah.hpp"
 #include "envs/mujoco/hopper.hpp"
+#include "envs/mujoco/mujoco_options.hpp"
+#include "envs/mujoco/reacher.hpp"
 #include "envs/mujoco/walker2d.hpp"
 #include "tensor/error.hpp"
 
@@ -19,11 +21,19 @@ struct Registration {
   EnvPtr (*make)(const std::string& id, const EnvOptions& options);  // the family's checks
 };
 
-// Classic control and MuJoCo take no options.
+// Classic control takes no options.
 template <class E>
 EnvPtr without_options(const std::string& id, const EnvOptions& options) {
   options.check_keys(id, {});
   return std::make_unique<E>();
+}
+
+// A MuJoCo task with the options every task takes.
+template <class E>
+EnvPtr mujoco(const std::string& id, const EnvOptions& options) {
+  auto env = std::make_unique<E>();
+  env->set_options(mujoco_options(id, options));
+  return env;
 }
 
 // A MinAtar game with its family's options.
@@ -42,9 +52,10 @@ constexpr Registration kRegistry[] = {
     {"Freeway-MinAtar", minatar<make_freeway>},
     {"Asterix-MinAtar", minatar<make_asterix>},
     {"Seaquest-MinAtar", minatar<make_seaquest>},
-    {"HalfCheetah-v4", without_options<HalfCheetah>},
-    {"Hopper-v4", without_options<Hopper>},
-    {"Walker2d-v4", without_options<Walker2d>},
+    {"HalfCheetah-v4", mujoco<HalfCheetah>},
+    {"Hopper-v4", mujoco<Hopper>},
+    {"Walker2d-v4", mujoco<Walker2d>},
+    {"Reacher-v4", mujoco<Reacher>},
 };
 
 std::string known_ids() {

@@ -6,8 +6,9 @@
 // Options are key=value strings (env_options.hpp) that each family checks itself:
 //   classic control (CartPole-v1, Acrobot-v1, Pendulum-v1): none; each env's time limit (500,
 //     500 and 200 steps) is part of the env, as in Gymnasium's registration.
-//   MuJoCo (HalfCheetah-v4, Hopper-v4, Walker2d-v4): none; the time limit (1000 steps) is part
-//     of the env. Copies share one compiled model (mujoco/mujoco_model.hpp).
+//   MuJoCo (HalfCheetah-v4, Hopper-v4, Walker2d-v4, Reacher-v4): action_repeat,
+//     max_episode_steps (mujoco/mujoco_options.hpp); the default time limit (1000 steps,
+//     Reacher's 50) is part of the env. Copies share one compiled model (mujoco/mujoco_model.hpp).
 //   MinAtar (the five *-MinAtar games): sticky_action_prob, actions, difficulty_ramping,
 //     max_episode_steps (minatar/minatar_options.hpp).
 // A key the family does not accept, or a bad value, throws InputError naming it and the keys

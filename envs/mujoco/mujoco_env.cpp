@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
 
 #include "tensor/archive.hpp"
 
@@ -58,7 +59,39 @@ MujocoEnv::MujocoEnv(MujocoTask task)
                           std::vector<double>(task_.obs_size, kInf), "float32");
   qpos_before_.resize(m.nq);
   last_obs_.resize(task_.obs_size);
+  max_steps_ = task_.max_steps;
+  for (const std::string& name : task_.lagged_bodies) {
+    const int b = mj_name2id(&m, mjOBJ_BODY, name.c_str());
+    if (b < 0)
+      throw std::invalid_argument(task_.id + ": the model " + task_.model_file +
+                                  " has no body '" + name + "'");
+    lagged_.push_back(b);
+  }
 }
+
+std::vector<double> MujocoEnv::lagged_xpos() const {
+  std::vector<double> xs;
+  for (const int b : lagged_) xs.insert(xs.end(), data_->xpos + 3 * b, data_->xpos + 3 * b + 3);
+  return xs;
+}
+
+void MujocoEnv::put_lagged_xpos(std::span<const double> xs) {
+  for (size_t i = 0; i < lagged_.size(); ++i)
+    std::copy(xs.begin() + 3 * i, xs.begin() + 3 * i + 3, data_->xpos + 3 * lagged_[i]);
+}
+
+void MujocoEnv::set_options(const MujocoOptions& options) {
+  if (started_) throw std::logic_error(task_.id + ": set_options() after reset()");
+  if (options.action_repeat < 1 || options.max_episode_steps < 0)
+    throw std::invalid_argument(task_.id + ": action_repeat " +
+                                std::to_string(options.action_repeat) + " and max_episode_steps " +
+                                std::to_string(options.max_episode_steps) +
+                                "; accepted: >= 1 and >= 0 (0: the task's own)");
+  repeat_ = options.action_repeat;
+  max_steps_ = options.max_episode_steps > 0 ? options.max_episode_steps : task_.max_steps;
+}
+
+void MujocoEnv::before_step(std::span<const float>) {}
 
 void MujocoEnv::check_obs_size(std::span<float> obs) const {
   if (int(obs.size()) != task_.obs_size)
@@ -94,14 +127,40 @@ StepResult MujocoEnv::step(ActionView action, std::span<float> obs) {
   check_obs_size(obs);
   if (const std::string why = action_space_.refusal(action, /*check_bounds=*/false); !why.empty())
     throw std::invalid_argument(task_.id + ": action " + action.str() + " refused: " + why);
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
   const std::span<const float> a = action.values();
 
-  // ctrl = the raw action; frame_skip substeps, then the constraint forces once. A MuJoCo error
-  // (RunError) leaves the simulation mid-step: the episode counts as ended until a reset.
+  // The action repeat_ times, until the episode ends: rewards and reward terms summed, the rest
+  // the last repeat's. A MuJoCo error (RunError) leaves the simulation mid-step: the episode
+  // counts as ended until a reset.
   ended_ = true;
+  StepResult r = physics_step(a);
+  std::array<InfoItem, kMaxInfo> sum = info_;
+  for (int i = 1; i < repeat_ && !r.done(); ++i) {
+    const StepResult next = physics_step(a);
+    if (next.unstable) {
+      r = next;
+      break;
+    }
+    r.reward += next.reward;
+    r.terminated = next.terminated;
+    r.truncated = next.truncated;
+    for (int j = 0; j < n_info_; ++j) {
+      const bool reward_term = std::string_view(info_[j].name).starts_with("reward");
+      sum[j].value = reward_term ? sum[j].value + info_[j].value : info_[j].value;
+    }
+  }
+  if (repeat_ > 1 && !r.unstable) info_ = sum;
+  ended_ = r.done();
+  std::copy(last_obs_.begin(), last_obs_.end(), obs.begin());
+  return r;
+}
+
+StepResult MujocoEnv::physics_step(std::span<const float> a) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  // ctrl = the raw action; frame_skip substeps, then the constraint forces once.
   std::copy(d->qpos, d->qpos + m->nq, qpos_before_.begin());
+  before_step(a);
   for (int i = 0; i < m->nu; ++i) d->ctrl[i] = a[i];
   const std::array<int, mjNWARNING> before = warning_counts(*d);
   for (int i = 0; i < task_.frame_skip; ++i) mj_step(m, d);
@@ -109,22 +168,20 @@ StepResult MujocoEnv::step(ActionView action, std::span<float> obs) {
   ++t_;
   n_info_ = 0;
 
-  // A warning counter that moved: MuJoCo reset the state; the episode ends here.
+  // A warning counter that moved: MuJoCo reset the state; the episode ends here, last_obs_ kept.
   const std::array<int, mjNWARNING> after = warning_counts(*d);
   for (int w = 0; w < mjNWARNING; ++w)
     if (is_physics_warning(w) && after[w] != before[w]) {
       StepResult r;
       r.truncated = true;
       r.unstable = true;
-      std::copy(last_obs_.begin(), last_obs_.end(), obs.begin());
       return r;
     }
 
   // The task's reward and termination, then the time limit.
   StepResult r = evaluate(qpos_before_, a);
-  r.truncated = t_ >= task_.max_steps;
-  ended_ = r.done();
-  write_obs(obs);
+  r.truncated = t_ >= max_steps_;
+  observe(last_obs_);
   return r;
 }
 
@@ -134,6 +191,8 @@ std::vector<double> MujocoEnv::state() const {
   std::vector<double> s(d.qpos, d.qpos + m.nq);
   s.insert(s.end(), d.qvel, d.qvel + m.nv);
   s.insert(s.end(), d.qacc_warmstart, d.qacc_warmstart + m.nv);
+  const std::vector<double> xs = lagged_xpos();
+  s.insert(s.end(), xs.begin(), xs.end());
   return s;
 }
 
@@ -142,12 +201,16 @@ void MujocoEnv::set_state(std::span<const double> s) {
   mjData& d = *data_;
   // Every value checked before anything changes.
   if (!started_) throw std::logic_error(task_.id + ": set_state() before reset()");
-  const size_t short_size = size_t(m.nq + m.nv), full_size = size_t(m.nq + 2 * m.nv);
-  if (s.size() != short_size && s.size() != full_size)
-    throw std::invalid_argument(task_.id + ": state has " + std::to_string(s.size()) +
-                                " values, expected " + std::to_string(short_size) +
-                                " (qpos, qvel) or " + std::to_string(full_size) +
-                                " (qpos, qvel, qacc_warmstart)");
+  const size_t short_size = size_t(m.nq + m.nv), warm_size = size_t(m.nq + 2 * m.nv);
+  const size_t full_size = warm_size + 3 * lagged_.size();
+  if (s.size() != short_size && s.size() != warm_size && s.size() != full_size)
+    throw std::invalid_argument(
+        task_.id + ": state has " + std::to_string(s.size()) + " values, expected " +
+        std::to_string(short_size) + " (qpos, qvel) or " + std::to_string(warm_size) +
+        " (qpos, qvel, qacc_warmstart)" +
+        (lagged_.empty() ? std::string()
+                         : " or " + std::to_string(full_size) +
+                               " (qpos, qvel, qacc_warmstart, the lagged bodies' xpos)"));
   if (const int i = first_not_finite(s); i >= 0)
     throw std::invalid_argument(task_.id + ": state value " + std::to_string(i) + " is " +
                                 std::to_string(s[i]) + "; a state must be finite");
@@ -157,7 +220,9 @@ void MujocoEnv::set_state(std::span<const double> s) {
   // it, so that the next step starts the solver where the stored trajectory did.
   std::fill(d.qacc_warmstart, d.qacc_warmstart + m.nv, 0.0);
   mj_forward(&m, &d);
-  if (s.size() == full_size) std::copy(s.begin() + m.nq + m.nv, s.end(), d.qacc_warmstart);
+  if (s.size() >= warm_size)
+    std::copy(s.begin() + m.nq + m.nv, s.begin() + warm_size, d.qacc_warmstart);
+  if (s.size() == full_size && !lagged_.empty()) put_lagged_xpos(s.subspan(warm_size));
 }
 
 std::string MujocoEnv::render() const {
@@ -178,19 +243,26 @@ void MujocoEnv::archive(Archive& ar) {
   std::vector<double> qpos(d.qpos, d.qpos + m.nq), qvel(d.qvel, d.qvel + m.nv);
   std::vector<double> act(d.act, d.act + m.na);
   std::vector<double> warmstart(d.qacc_warmstart, d.qacc_warmstart + m.nv);
+  std::vector<double> lagged = lagged_xpos();
   double time = d.time;
   Rng rng = rng_;
   int t = t_;
   bool started = started_, ended = ended_;
   ar("qpos", qpos)("qvel", qvel)("act", act)("qacc_warmstart", warmstart)("time", time);
   ar("rng", rng)("t", t)("started", started)("ended", ended);
+  if (!lagged_.empty()) ar("lagged_xpos", lagged);
   if (!ar.reading()) return;
 
   // Sizes and finiteness, the stream, then the step count and flags.
   const std::pair<const char*, const std::vector<double>*> fields[] = {
-      {"qpos", &qpos}, {"qvel", &qvel}, {"act", &act}, {"qacc_warmstart", &warmstart}};
-  const size_t sizes[] = {size_t(m.nq), size_t(m.nv), size_t(m.na), size_t(m.nv)};
-  for (int f = 0; f < 4; ++f) {
+      {"qpos", &qpos},
+      {"qvel", &qvel},
+      {"act", &act},
+      {"qacc_warmstart", &warmstart},
+      {"lagged_xpos", &lagged}};
+  const size_t sizes[] = {size_t(m.nq), size_t(m.nv), size_t(m.na), size_t(m.nv),
+                          3 * lagged_.size()};
+  for (int f = 0; f < 5; ++f) {
     const auto& [name, values] = fields[f];
     if (values->size() != sizes[f])
       ar.fail(name, std::to_string(values->size()) + " values stored; " + task_.id + " has " +
@@ -203,12 +275,12 @@ void MujocoEnv::archive(Archive& ar) {
   const Rng::State r = rng.state();
   if (std::all_of(std::begin(r.s), std::end(r.s), [](uint64_t v) { return v == 0; }))
     ar.fail("rng", "the stream state is all zero");
-  if (t < 0 || t > task_.max_steps)
-    ar.fail("t", "step " + std::to_string(t) + " is outside [0, " +
-                     std::to_string(task_.max_steps) + "]");
+  if (t < 0 || t > max_steps_)
+    ar.fail("t", "step " + std::to_string(t) + " is outside [0, " + std::to_string(max_steps_) +
+                     "]");
   if (!started && (t != 0 || ended))
     ar.fail("started", "an env never reset has taken no step and has not ended");
-  if (t == task_.max_steps && !ended)
+  if (t == max_steps_ && !ended)
     ar.fail("ended", "step " + std::to_string(t) + " is the time limit: the episode has ended");
 
   // The state, then the derived quantities (the warning counters start again from 0).
@@ -219,6 +291,7 @@ void MujocoEnv::archive(Archive& ar) {
   d.time = time;
   mj_forward(&m, &d);
   std::copy(warmstart.begin(), warmstart.end(), d.qacc_warmstart);  // after mj_forward's own
+  put_lagged_xpos(lagged);
   rng_ = rng;
   t_ = t;
   started_ = started;
