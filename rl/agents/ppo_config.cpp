@@ -68,6 +68,28 @@ PpoExperiment ppo_mujoco_defaults(const std::string& env) {
   return c;
 }
 
+// Reacher-v4: the table's Reacher column over HalfCheetah's (ppo_mujoco_defaults), the same
+// scaling to 2 cores.
+PpoExperiment ppo_reacher_defaults() {
+  PpoExperiment c = ppo_mujoco_defaults("Reacher-v4");
+  // Where the column differs from HalfCheetah's: unroll 50, reward scaling 5; its minibatches
+  // (32), epochs (8), gamma (0.95) and entropy (1e-3) are HalfCheetah's too. k = 6 is the
+  // paper's recovering k for Reacher (Table "Bottleneck dimensions used for the representative
+  // learning curves").
+  c.algo.num_steps = 50;
+  c.algo.reward_scaling = 5.0;
+  c.network.k = 6;
+  // The column's action repeat 4 and episode length 1000 are Brax's protocol, whose returns do
+  // not compare with Gymnasium's; the preset keeps Gymnasium's v4 task (action repeat 1, 50-step
+  // episodes), so that returns compare with CleanRL's published Reacher-v4 figure.
+  // `--set env_options=action_repeat=4;max_episode_steps=1000` runs the table's protocol.
+  // Scaled as HalfCheetah: 64 envs x 50 steps (3,200 rows per update) keep the 32 minibatches
+  // (of 100 rows) and 8 epochs; 1M steps. 20 evaluations of 32 deterministic 50-step episodes
+  // cost 3% of the training steps.
+  c.run.test_envs = 32;
+  return c;
+}
+
 namespace {
 std::string num(double v) { return format_number(v); }
 

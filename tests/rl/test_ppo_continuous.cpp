@@ -210,3 +210,26 @@ TEST_CASE("the MuJoCo PPO presets are registered, and PPO refuses what it cannot
   CHECK(resolve_config({"halfcheetah-ppo", "", {"env=Pendulum-v1"}}).config.at("env") ==
         "Pendulum-v1");
 }
+
+TEST_CASE("reacher-ppo is the table's Reacher column on Gymnasium's Reacher-v4, k at 6") {
+  const Preset& p = find_preset("reacher-ppo");
+  CHECK(p.agent == "ppo");
+  CHECK(p.config.at("env") == "Reacher-v4");
+  CHECK(p.config.at("env_options") == "");  // Gymnasium's task: action repeat 1, 50 steps
+  CHECK(p.config.at("num_steps") == 50);
+  CHECK(p.config.at("update_epochs") == 8);
+  CHECK(p.config.at("num_minibatches") == 32);
+  CHECK(p.config.at("gamma") == 0.95);
+  CHECK(p.config.at("ent_coef") == 1e-3);
+  CHECK(p.config.at("reward_scaling") == 5.0);
+  CHECK(p.config.at("k") == 6);
+  CHECK(p.config.at("num_envs") == 64);
+  CHECK(p.config.at("total_timesteps") == 1'000'000);
+  CHECK(p.config.at("activation") == "tanh");
+  CHECK(resolve_config({"reacher-ppo", "", {}}).agent == "ppo");
+  // The table's own protocol is one override away; a bad MuJoCo option is bad input.
+  CHECK(resolve_config({"reacher-ppo", "", {"env_options=action_repeat=4;max_episode_steps=1000"}})
+            .config.at("env_options") == "action_repeat=4;max_episode_steps=1000");
+  CHECK_THROWS_WITH_AS(resolve_config({"reacher-ppo", "", {"env_options=action_repeat=0"}}),
+                       doctest::Contains("expected a whole number of repeats >= 1"), InputError);
+}
