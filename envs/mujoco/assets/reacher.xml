@@ -8,10 +8,13 @@
      stiffness) within -0.27 and 0.27, at rest at (0.1, -0.1). Nothing collides; the arena's
      walls are drawn only. Timestep 0.01 with RK4. Angles in radians; body positions are
      relative to the parent body. qpos = [joint0, joint1, target_x, target_y]; ctrl in
-     [-1, 1]^2. -->
+     [-1, 1]^2. The constraint and contact buffers are sized to the model (at most three
+     limit rows, no contacts; a full buffer would be a counted instability): MuJoCo 2.2's
+     defaults would make mj_resetData clear 3 MB at every reset. -->
 <mujoco model="reacher">
   <compiler angle="radian" inertiafromgeom="true"/>
   <option timestep="0.01" gravity="0 0 -9.81" integrator="RK4"/>
+  <size njmax="50" nconmax="10"/>
   <default>
     <joint type="hinge" axis="0 0 1" limited="true" armature="1" damping="1"/>
     <geom contype="0" conaffinity="0" friction="1 .1 .1" rgba=".7 .7 0 1"/>
