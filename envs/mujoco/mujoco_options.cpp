@@ -14,8 +14,7 @@ MujocoOptions mujoco_options(const std::string& id, const EnvOptions& options) {
   if (const std::string* v = options.find("action_repeat"))
     m.action_repeat = option_count("action_repeat", *v, 1, "a whole number of repeats >= 1");
   if (const std::string* v = options.find("max_episode_steps"))
-    m.max_episode_steps =
-        option_count("max_episode_steps", *v, 1, "a whole number of steps >= 1");
+    m.max_episode_steps = option_count("max_episode_steps", *v, 1, "a whole number of steps >= 1");
   return m;
 }
 

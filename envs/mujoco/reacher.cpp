@@ -10,7 +10,7 @@ namespace orthorl::envs {
 namespace {
 constexpr int kFrameSkip = 2;
 constexpr int kMaxEpisodeSteps = 50;
-constexpr int kObsSize = 11;          // cos (2), sin (2), target (2), qvel (2), fingertip - target (3)
+constexpr int kObsSize = 11;  // cos (2), sin (2), target (2), qvel (2), fingertip - target (3)
 constexpr double kDistWeight = 1.0;
 constexpr double kCtrlWeight = 1.0;
 constexpr double kQposNoise = 0.1;    // qpos: U(-0.1, 0.1)
@@ -25,9 +25,14 @@ int body_id(const mjModel& m, const char* name) {
 }  // namespace
 
 Reacher::Reacher()
-    : MujocoEnv({"Reacher-v4", "reacher.xml", kFrameSkip, kMaxEpisodeSteps, kObsSize,
+    : MujocoEnv({"Reacher-v4",
+                 "reacher.xml",
+                 kFrameSkip,
+                 kMaxEpisodeSteps,
+                 kObsSize,
                  {"fingertip", "target"}}),
-      fingertip_(body_id(model(), "fingertip")), target_(body_id(model(), "target")) {}
+      fingertip_(body_id(model(), "fingertip")),
+      target_(body_id(model(), "target")) {}
 
 void Reacher::reset_model(Rng& rng) {
   mjData& d = data();
@@ -54,10 +59,11 @@ std::array<double, 3> Reacher::fingertip_to_target() const {
 void Reacher::observe(std::span<float> obs) const {
   const mjData& d = data();
   const std::array<double, 3> v = fingertip_to_target();
-  const double values[kObsSize] = {std::cos(d.qpos[0]), std::cos(d.qpos[1]), std::sin(d.qpos[0]),
-                                   std::sin(d.qpos[1]), d.qpos[2],           d.qpos[3],
-                                   d.qvel[0],           d.qvel[1],           v[0],
-                                   v[1],                v[2]};
+  // cos and sin of the two angles, the target, the two joint speeds, fingertip - target.
+  const double* q = d.qpos;
+  const double values[kObsSize] = {
+      std::cos(q[0]), std::cos(q[1]), std::sin(q[0]), std::sin(q[1]), q[2], q[3],
+      d.qvel[0],      d.qvel[1],      v[0],           v[1],           v[2]};
   for (int i = 0; i < kObsSize; ++i) obs[i] = float(values[i]);
 }
 

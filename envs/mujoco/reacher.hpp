@@ -34,7 +34,7 @@ class Reacher : public MujocoEnv {
   // fingertip - target in world coordinates, from mjData's xpos.
   std::array<double, 3> fingertip_to_target() const;
 
-  int fingertip_ = -1, target_ = -1;      // body ids
+  int fingertip_ = -1, target_ = -1;          // body ids
   double reward_dist_ = 0, reward_ctrl_ = 0;  // this step's, from before its physics
 };
 

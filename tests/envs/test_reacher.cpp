@@ -128,8 +128,10 @@ TEST_CASE("Reacher-v4's links are 0.1 and 0.11 long: the fingertip by hand from 
   const double* q = env.data().qpos;
   const double* f = env.data().xpos + 3 * body(env, "fingertip");
   const double* g = env.data().xpos + 3 * body(env, "target");
-  CHECK(f[0] == doctest::Approx(0.1 * std::cos(q[0]) + 0.11 * std::cos(q[0] + q[1])).epsilon(1e-12));
-  CHECK(f[1] == doctest::Approx(0.1 * std::sin(q[0]) + 0.11 * std::sin(q[0] + q[1])).epsilon(1e-12));
+  CHECK(f[0] ==
+        doctest::Approx(0.1 * std::cos(q[0]) + 0.11 * std::cos(q[0] + q[1])).epsilon(1e-12));
+  CHECK(f[1] ==
+        doctest::Approx(0.1 * std::sin(q[0]) + 0.11 * std::sin(q[0] + q[1])).epsilon(1e-12));
   CHECK(f[2] == doctest::Approx(0.01).epsilon(1e-12));
   CHECK(g[0] == doctest::Approx(q[2]).epsilon(1e-12));
   CHECK(g[1] == doctest::Approx(q[3]).epsilon(1e-12));
@@ -162,9 +164,9 @@ TEST_CASE("Reacher-v4: reward_dist, reward_ctrl (before the step) and the observ
     const double* q = env.data().qpos;
     const double* qd = env.data().qvel;
     const std::vector<double> w = fingertip_minus_target(env);
-    const std::vector<double> expected = {std::cos(q[0]), std::cos(q[1]), std::sin(q[0]),
-                                          std::sin(q[1]), q[2], q[3], qd[0], qd[1], w[0], w[1],
-                                          w[2]};
+    const std::vector<double> expected = {
+        std::cos(q[0]), std::cos(q[1]), std::sin(q[0]), std::sin(q[1]), q[2], q[3],
+        qd[0],          qd[1],          w[0],           w[1],           w[2]};
     for (int i = 0; i < 11; ++i) CHECK(obs[i] == float(expected[i]));
     // The goal does not move; the reward is not the distance after the step.
     CHECK(q[2] == 0.05);
@@ -327,8 +329,7 @@ TEST_CASE("the MuJoCo options are checked: unknown keys, bad values, set after a
                        InputError);
   CHECK_THROWS_AS(make_with({"action_repeat=2.5"}), InputError);
   CHECK_THROWS_AS(make_with({"action_repeat=four"}), InputError);
-  CHECK_THROWS_AS(make_task("Hopper-v4", {"max_episode_steps=-5"}),
-                  InputError);
+  CHECK_THROWS_AS(make_task("Hopper-v4", {"max_episode_steps=-5"}), InputError);
   envs::Reacher env;
   std::vector<float> obs(11);
   env.reset(0, obs);
