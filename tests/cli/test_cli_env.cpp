@@ -55,3 +55,24 @@ TEST_CASE("env check says which check it skipped and why") {
   CHECK(cp.status == 0);
   CHECK(lines(cp.out).back() == "CartPole-v1: all 8 checks passed");
 }
+
+TEST_CASE("env trace takes a MuJoCo task's options, and a bad one is bad input (status 2)") {
+  // Reacher-v4 at action_repeat=4: its 50 steps are 13 rows after the reset, the last truncated.
+  std::string actions;
+  for (int t = 0; t < 20; ++t) actions += std::string(t ? "," : "") + "0.5,-0.5";
+  const auto o = run_binary(
+      {"env", "trace", "--env", "Reacher-v4", "-o", "action_repeat=4", "--actions", actions});
+  REQUIRE(o.status == 0);
+  const auto rows = lines(o.out);
+  REQUIRE(rows.size() == 14);
+  CHECK(nlohmann::json::parse(rows.back())["truncated"] == true);
+  const auto bad = run_binary(
+      {"env", "trace", "--env", "Reacher-v4", "-o", "action_repeat=0", "--actions", "0,0"});
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("env option action_repeat=0: expected a whole number of repeats >= 1") !=
+        std::string::npos);
+  const auto unknown = run_binary({"env", "trace", "--env", "HalfCheetah-v4", "-o", "frame_skip=2",
+                                   "--actions", "0,0,0,0,0,0"});
+  CHECK(unknown.status == 2);
+  CHECK(unknown.err.find("accepted: action_repeat, max_episode_steps") != std::string::npos);
+}
