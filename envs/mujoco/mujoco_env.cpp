@@ -63,8 +63,8 @@ MujocoEnv::MujocoEnv(MujocoTask task)
   for (const std::string& name : task_.lagged_bodies) {
     const int b = mj_name2id(&m, mjOBJ_BODY, name.c_str());
     if (b < 0)
-      throw std::invalid_argument(task_.id + ": the model " + task_.model_file +
-                                  " has no body '" + name + "'");
+      throw std::invalid_argument(task_.id + ": the model " + task_.model_file + " has no body '" +
+                                  name + "'");
     lagged_.push_back(b);
   }
 }
@@ -276,8 +276,8 @@ void MujocoEnv::archive(Archive& ar) {
   if (std::all_of(std::begin(r.s), std::end(r.s), [](uint64_t v) { return v == 0; }))
     ar.fail("rng", "the stream state is all zero");
   if (t < 0 || t > max_steps_)
-    ar.fail("t", "step " + std::to_string(t) + " is outside [0, " + std::to_string(max_steps_) +
-                     "]");
+    ar.fail("t",
+            "step " + std::to_string(t) + " is outside [0, " + std::to_string(max_steps_) + "]");
   if (!started && (t != 0 || ended))
     ar.fail("started", "an env never reset has taken no step and has not ended");
   if (t == max_steps_ && !ended)

@@ -92,10 +92,10 @@ class MujocoEnv : public Env {
   // The last step's info: each reward term and the task's extras (all 0 after an unstable step).
   std::span<const InfoItem> info() const { return {info_.data(), size_t(n_info_)}; }
   double dt() const { return model_->opt.timestep * task_.frame_skip; }  // seconds per step
-  int frame_skip() const { return task_.frame_skip; }                  // mj_step calls per step
-  int steps() const { return t_; }                  // in this episode, each repeat counted
-  int max_steps() const { return max_steps_; }       // the time limit, in the same steps
-  int action_repeat() const { return repeat_; }      // physics steps per step()
+  int frame_skip() const { return task_.frame_skip; }                    // mj_step calls per step
+  int steps() const { return t_; }               // in this episode, each repeat counted
+  int max_steps() const { return max_steps_; }   // the time limit, in the same steps
+  int action_repeat() const { return repeat_; }  // physics steps per step()
   const mjModel& model() const { return *model_; }
   // The simulation, for tests and tools; writing into it bypasses every check of this class.
   mjData& data() { return *data_; }
