@@ -33,6 +33,9 @@ set_source_files_properties(mujoco/mujoco_model.cpp PROPERTIES
 # Classic control must match Gymnasium bit for bit: no FMA contraction.
 set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
+# Reacher's reset noise, distance and ctrl cost are rounded alike in every build (no FMA
+# contraction), so that its golden trace holds in the release and the sanitizer builds.
+set_source_files_properties(mujoco/reacher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # CartPole's four Euler updates stay scalar: packed into one 4-wide add they make the next step's
 # theta, and so its sin and cos, wait for this step's x_dot at the end of the longest chain, and
 # consecutive steps can no longer overlap in the pipeline (BM_Env_step/CartPole-v1 shows it).

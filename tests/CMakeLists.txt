@@ -21,6 +21,8 @@ orthorl_test_suite(tensor orthorl::tensor)
 orthorl_test_suite(envs orthorl::envs nlohmann_json::nlohmann_json)
 # Pendulum's step is checked against the formulas evaluated in the test, rounded as the env does.
 set_source_files_properties(envs/test_pendulum.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# So is Reacher's, against an env compiled without FMA contraction.
+set_source_files_properties(envs/test_reacher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 orthorl_test_suite(autograd orthorl::autograd)
 orthorl_test_suite(nn orthorl::nn)
 orthorl_test_suite(rl orthorl::rl)

@@ -38,12 +38,6 @@ int first_not_finite(std::span<const double> xs) {
 
 }  // namespace
 
-double sum_of_squares(std::span<const float> a) {
-  double s = 0;
-  for (const float x : a) s += double(x) * double(x);
-  return s;
-}
-
 MujocoEnv::MujocoEnv(MujocoTask task)
     : task_(std::move(task)), model_(shared_model(resolve(task_.model_file))),
       data_(make_data(*model_)) {

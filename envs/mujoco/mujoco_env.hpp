@@ -142,7 +142,12 @@ class MujocoEnv : public Env {
   bool started_ = false, ended_ = false;
 };
 
-// a^T a in float64, left to right (NumPy's sum of squares below 8 elements).
-double sum_of_squares(std::span<const float> a);
+// a^T a in float64, left to right (NumPy's sum of squares below 8 elements). Inline, so that it
+// is rounded as the task's own file is compiled (Reacher's without FMA contraction).
+inline double sum_of_squares(std::span<const float> a) {
+  double s = 0;
+  for (const float x : a) s += double(x) * double(x);
+  return s;
+}
 
 }  // namespace orthorl::envs
