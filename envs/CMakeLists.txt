@@ -18,12 +18,14 @@ add_library(orthorl_envs
   minatar/space_invaders.cpp
   minatar/seaquest.cpp
   mujoco/mujoco_model.cpp
+  mujoco/mujoco_options.cpp
   mujoco/mujoco_env.cpp
   mujoco/half_cheetah.cpp
   mujoco/planar_walker.cpp
   mujoco/hopper.cpp
   mujoco/walker2d.cpp
-  mujoco/humanoid.cpp)
+  mujoco/humanoid.cpp
+  mujoco/reacher.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor mujoco::mujoco)
 # MuJoCo's model files are read from the source tree, from any working directory.
@@ -32,6 +34,9 @@ set_source_files_properties(mujoco/mujoco_model.cpp PROPERTIES
 # Classic control and Humanoid's reward sums must match NumPy's arithmetic: no FMA contraction.
 set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp mujoco/humanoid.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
+# Reacher's reset noise, distance and ctrl cost are rounded alike in every build (no FMA
+# contraction), so that its golden trace holds in the release and the sanitizer builds.
+set_source_files_properties(mujoco/reacher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # CartPole's four Euler updates stay scalar: packed into one 4-wide add they make the next step's
 # theta, and so its sin and cos, wait for this step's x_dot at the end of the longest chain, and
 # consecutive steps can no longer overlap in the pipeline (BM_Env_step/CartPole-v1 shows it).

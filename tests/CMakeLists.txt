@@ -24,6 +24,8 @@ set_source_files_properties(envs/test_pendulum.cpp PROPERTIES COMPILE_OPTIONS -f
 # Humanoid-v4's reward terms (envs/test_humanoid.cpp, beside test_mujoco_tasks.cpp) are
 # recomputed in NumPy's order and compared exactly: no FMA contraction either.
 set_source_files_properties(envs/test_humanoid.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# So is Reacher-v4's (envs/test_reacher.cpp), against an env compiled without FMA contraction.
+set_source_files_properties(envs/test_reacher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 orthorl_test_suite(autograd orthorl::autograd)
 orthorl_test_suite(nn orthorl::nn)
 orthorl_test_suite(rl orthorl::rl)
