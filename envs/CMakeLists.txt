@@ -22,7 +22,8 @@ add_library(orthorl_envs
   mujoco/half_cheetah.cpp
   mujoco/planar_walker.cpp
   mujoco/hopper.cpp
-  mujoco/walker2d.cpp)
+  mujoco/walker2d.cpp
+  mujoco/pusher.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor mujoco::mujoco)
 # MuJoCo's model files are read from the source tree, from any working directory.
@@ -31,6 +32,8 @@ set_source_files_properties(mujoco/mujoco_model.cpp PROPERTIES
 # Classic control must match Gymnasium bit for bit: no FMA contraction.
 set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
+# Pusher's reward is a weighted sum of distances in NumPy's operation order: no FMA contraction.
+set_source_files_properties(mujoco/pusher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # CartPole's four Euler updates stay scalar: packed into one 4-wide add they make the next step's
 # theta, and so its sin and cos, wait for this step's x_dot at the end of the longest chain, and
 # consecutive steps can no longer overlap in the pipeline (BM_Env_step/CartPole-v1 shows it).

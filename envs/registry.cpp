@@ -7,6 +7,7 @@
 #include "envs/minatar/minatar_options.hpp"
 #include "envs/mujoco/half_cheetah.hpp"
 #include "envs/mujoco/hopper.hpp"
+#include "envs/mujoco/pusher.hpp"
 #include "envs/mujoco/walker2d.hpp"
 #include "tensor/error.hpp"
 
@@ -45,6 +46,7 @@ constexpr Registration kRegistry[] = {
     {"HalfCheetah-v4", without_options<HalfCheetah>},
     {"Hopper-v4", without_options<Hopper>},
     {"Walker2d-v4", without_options<Walker2d>},
+    {"Pusher-v4", without_options<Pusher>},
 };
 
 std::string known_ids() {

@@ -21,6 +21,9 @@ orthorl_test_suite(tensor orthorl::tensor)
 orthorl_test_suite(envs orthorl::envs nlohmann_json::nlohmann_json)
 # Pendulum's step is checked against the formulas evaluated in the test, rounded as the env does.
 set_source_files_properties(envs/test_pendulum.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Pusher's reward terms are computed by hand in NumPy's operation order, as the env does (next to
+# test_mujoco_tasks.cpp, which checks the other MuJoCo tasks).
+set_source_files_properties(envs/test_pusher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 orthorl_test_suite(autograd orthorl::autograd)
 orthorl_test_suite(nn orthorl::nn)
 orthorl_test_suite(rl orthorl::rl)

@@ -18,7 +18,7 @@ using orthorl::envs::registered_ids;
 
 TEST_CASE("the registry makes every registered id, classic control first") {
   const auto ids = registered_ids();
-  REQUIRE(ids.size() == 11);
+  REQUIRE(ids.size() == 12);
   CHECK(ids[0] == "CartPole-v1");
   CHECK(ids[1] == "Acrobot-v1");
   CHECK(ids[2] == "Pendulum-v1");
