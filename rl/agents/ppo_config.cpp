@@ -68,6 +68,33 @@ PpoExperiment ppo_mujoco_defaults(const std::string& env) {
   return c;
 }
 
+PpoExperiment ppo_pusher_defaults() {
+  // The table's Pusher column over the shared MuJoCo network (ppo_mujoco_defaults): unroll 30,
+  // 16 minibatches, 8 epochs, gamma 0.95, entropy 1e-2, reward scaling 5.0, and k = 16, the
+  // paper's recovering k for Pusher (its Table "Bottleneck dimensions used for the
+  // representative learning curves"). Action repeat 1: every action is one env step, as the
+  // env steps. Episode length: Pusher-v4's own time limit of 100 steps, not the table's 1000
+  // (Brax's episode, whose returns do not compare with Gymnasium's; REFERENCES.md 5.4).
+  PpoExperiment c = ppo_mujoco_defaults("Pusher-v4");
+  PpoConfig& a = c.algo;
+  a.num_steps = 30;
+  a.num_minibatches = 16;
+  a.update_epochs = 8;
+  a.gamma = 0.95;
+  a.ent_coef = 1e-2;
+  a.reward_scaling = 5.0;
+  c.network.k = 16;
+  // The run, scaled down as HalfCheetah's: 64 envs x 30 steps instead of 2048 x 30 keep the 16
+  // minibatches (of 120 rows) and 8 epochs, for CleanRL's 1M-step budget. Episodes of 100
+  // steps make evaluation cheap: 20 evaluations of 64 episodes are an eighth of the training
+  // steps.
+  c.run.num_envs = 64;
+  c.run.total_timesteps = 1'000'000;
+  c.run.test_envs = 64;
+  c.run.num_evals = 20;
+  return c;
+}
+
 namespace {
 std::string num(double v) { return format_number(v); }
 

@@ -90,6 +90,8 @@ PpoExperiment ppo_defaults(const std::string& env = "Breakout-MinAtar");
 // (HalfCheetah-v4, Hopper-v4, Walker2d-v4), scaled to a 2-core CPU; the values and why in
 // ppo_config.cpp.
 PpoExperiment ppo_mujoco_defaults(const std::string& env = "HalfCheetah-v4");
+// The same table's Pusher column for Pusher-v4, scaled as ppo_mujoco_defaults; ppo_config.cpp.
+PpoExperiment ppo_pusher_defaults();
 
 // Range checks of every part; InputError naming the key, its value and what is accepted.
 void validate(const PpoExperiment& c);

@@ -34,6 +34,14 @@ Preset ppo_mujoco_preset(const char* name, const std::string& env) {
           ppo_mujoco_defaults(env).to_json()};
 }
 
+Preset ppo_pusher_preset() {
+  return {"pusher-ppo", "ppo",
+          "the paper's Appendix A, Table \"Brax MuJoCo (PPO) hyperparameters\" (Pusher's "
+          "column, episodes of Pusher-v4's 100 steps), 64 envs and 1M steps for a 2-core CPU; "
+          "CleanRL's ppo_continuous_action.py where it is silent",
+          ppo_pusher_defaults().to_json()};
+}
+
 Preset pqn_preset(const char* name, const std::string& env) {
   return {name, "pqn",
           "purejaxql's pqn_minatar.py and its MinAtar config, on MinAtar's default variant, with "
@@ -72,6 +80,8 @@ std::vector<Preset>& preset_table() {
       ppo_mujoco_preset("halfcheetah-ppo", "HalfCheetah-v4"),
       ppo_mujoco_preset("hopper-ppo", "Hopper-v4"),
       ppo_mujoco_preset("walker2d-ppo", "Walker2d-v4"),
+      // Pusher's own column of the table (rl/agents/ppo_config.cpp: ppo_pusher_defaults).
+      ppo_pusher_preset(),
       // purejaxql's MinAtar config has one set of values for every game: minatar-pqn is
       // Breakout (another game with env=...), and one preset per game names its env for sweeps.
       pqn_preset("minatar-pqn", "Breakout-MinAtar"),
