@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -19,8 +20,10 @@
 #include "envs/mujoco/pusher.hpp"
 #include "envs/registry.hpp"
 #include "envs/trace.hpp"
+#include "envs/vector_env.hpp"
 #include "tensor/archive.hpp"
 #include "tensor/error.hpp"
+#include "tensor/rng.hpp"
 
 namespace envs = orthorl::envs;
 using envs::Pusher;
@@ -239,6 +242,27 @@ TEST_CASE("Pusher-v4 passes the env checker: seeding, determinism, bounds, state
     CHECK_MESSAGE(r.ok, r.detail);
     CHECK(!r.skipped);
   }
+}
+
+TEST_CASE("a Pusher-v4 vector env gives the same bytes on 1 and 2 threads across resets") {
+  const auto factory = [] { return envs::make("Pusher-v4"); };
+  envs::VectorEnv one(4, factory, 1), two(4, factory, 2, std::chrono::nanoseconds(0));
+  one.reset(9);
+  two.reset(9);
+  orthorl::Rng rng(9, orthorl::Rng::kStreamAgent);
+  const envs::Space& space = one.action_space();
+  std::vector<float> actions(4 * 7);
+  int mismatches = 0, ended = 0;
+  for (int t = 0; t < 250; ++t) {
+    for (int i = 0; i < 4; ++i) space.sample(rng, std::span<float>(actions).subspan(i * 7, 7));
+    one.step(std::span<const float>(actions));
+    two.step(std::span<const float>(actions));
+    mismatches += !std::equal(one.obs().begin(), one.obs().end(), two.obs().begin()) ||
+                  !std::equal(one.rewards().begin(), one.rewards().end(), two.rewards().begin());
+    for (int i = 0; i < 4; ++i) ended += one.done(i);
+  }
+  CHECK(mismatches == 0);
+  CHECK(ended == 8);  // every copy truncated on steps 100 and 200
 }
 
 TEST_CASE("a Pusher-v4 state holds the body positions the next reward reads") {
