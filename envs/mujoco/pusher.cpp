@@ -14,15 +14,15 @@ namespace orthorl::envs {
 namespace {
 constexpr int kFrameSkip = 5;
 constexpr int kMaxEpisodeSteps = 100;
-constexpr int kArmJoints = 7;                  // qpos[0:7], qvel[0:7]
-constexpr int kObsSize = 2 * kArmJoints + 9;   // joints, then tips_arm, object, goal
+constexpr int kArmJoints = 7;                 // qpos[0:7], qvel[0:7]
+constexpr int kObsSize = 2 * kArmJoints + 9;  // joints, then tips_arm, object, goal
 constexpr const char* kBodyNames[Pusher::kBodies] = {"tips_arm", "object", "goal"};
 constexpr double kCtrlWeight = 0.1;
 constexpr double kNearWeight = 0.5;
 constexpr double kObjectYLow = -0.3, kObjectYHigh = 0.0;  // obj_slidey
 constexpr double kObjectXLow = -0.2, kObjectXHigh = 0.2;  // obj_slidex
-constexpr double kMinGoalDistance = 0.17;     // the object starts farther than this
-constexpr double kVelocityNoise = 0.005;      // qvel: U(-0.005, 0.005)
+constexpr double kMinGoalDistance = 0.17;                 // the object starts farther than this
+constexpr double kVelocityNoise = 0.005;                  // qvel: U(-0.005, 0.005)
 
 // |a - b| of two 3-vectors as np.linalg.norm gives it: the square root of a left-to-right dot.
 double distance(const double* a, const double* b) {

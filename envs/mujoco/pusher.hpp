@@ -46,7 +46,7 @@ class Pusher : public MujocoEnv {
   std::vector<double> body_positions() const;
   void set_body_positions(std::span<const double> xyz);
 
-  std::array<int, kBodies> bodies_{};  // body ids of tips_arm, object, goal
+  std::array<int, kBodies> bodies_{};         // body ids of tips_arm, object, goal
   double reward_near_ = 0, reward_dist_ = 0;  // of the step being taken, from before it
 };
 

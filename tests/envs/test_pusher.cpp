@@ -67,8 +67,8 @@ std::vector<float> action_at(int t) {
 constexpr int kGoldenSteps = 30;
 constexpr uint64_t kGoldenSeed = 3;
 // The trace's qpos and qvel, set after the reset: the fingers around the object, panning to +y.
-const std::vector<double> kGoldenState = {0, 0.4, 0, 0, 0, 0, 0, -0.55, 0.399, 0, 0,
-                                          1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+const std::vector<double> kGoldenState = {0, 0.4, 0, 0, 0, 0, 0, -0.55, 0.399, 0, 0,   // qpos
+                                          1, 0,   0, 0, 0, 0, 0, 0,     0,     0, 0};  // qvel
 std::vector<float> golden_actions() {
   std::vector<float> a;
   for (int t = 0; t < kGoldenSteps; ++t)
@@ -98,13 +98,17 @@ TEST_CASE("Pusher-v4's model has Gymnasium v4's sizes, options, joints, masses a
     const char* name;
     double low, high, damping;
   };
-  const Joint joints[] = {
-      {"r_shoulder_pan_joint", -2.2854, 1.714602, 1.0}, {"r_shoulder_lift_joint", -0.5236, 1.3963, 1.0},
-      {"r_upper_arm_roll_joint", -1.5, 1.7, 0.1},       {"r_elbow_flex_joint", -2.3213, 0, 0.1},
-      {"r_forearm_roll_joint", -1.5, 1.5, 0.1},         {"r_wrist_flex_joint", -1.094, 0, 0.1},
-      {"r_wrist_roll_joint", -1.5, 1.5, 0.1},           {"obj_slidey", -10.3213, 10.3, 0.5},
-      {"obj_slidex", -10.3213, 10.3, 0.5},              {"goal_slidey", -10.3213, 10.3, 0.5},
-      {"goal_slidex", -10.3213, 10.3, 0.5}};
+  const Joint joints[] = {{"r_shoulder_pan_joint", -2.2854, 1.714602, 1.0},
+                          {"r_shoulder_lift_joint", -0.5236, 1.3963, 1.0},
+                          {"r_upper_arm_roll_joint", -1.5, 1.7, 0.1},
+                          {"r_elbow_flex_joint", -2.3213, 0, 0.1},
+                          {"r_forearm_roll_joint", -1.5, 1.5, 0.1},
+                          {"r_wrist_flex_joint", -1.094, 0, 0.1},
+                          {"r_wrist_roll_joint", -1.5, 1.5, 0.1},
+                          {"obj_slidey", -10.3213, 10.3, 0.5},
+                          {"obj_slidex", -10.3213, 10.3, 0.5},
+                          {"goal_slidey", -10.3213, 10.3, 0.5},
+                          {"goal_slidex", -10.3213, 10.3, 0.5}};
   for (int j = 0; j < m.njnt; ++j) {
     CAPTURE(j);
     CHECK(std::string(mj_id2name(&m, mjOBJ_JOINT, j)) == joints[j].name);
@@ -125,13 +129,13 @@ TEST_CASE("Pusher-v4's model has Gymnasium v4's sizes, options, joints, masses a
   }
   // Masses from the geoms: the upper arm's capsule (radius 0.06, length 0.4) at density 300,
   // and v4's object, a sphere and a cylinder of radius and half-height 0.05 at density 1e-5.
-  const auto mass = [&](const char* body) {
-    return m.body_mass[mj_name2id(&m, mjOBJ_BODY, body)];
-  };
+  const auto mass = [&](const char* body) { return m.body_mass[mj_name2id(&m, mjOBJ_BODY, body)]; };
   const double r = 0.06, pi = 3.141592653589793;
-  CHECK(mass("r_upper_arm_link") == doctest::Approx(300 * (pi * r * r * 0.4 + 4.0 / 3 * pi * r * r * r)));
+  CHECK(mass("r_upper_arm_link") ==
+        doctest::Approx(300 * (pi * r * r * 0.4 + 4.0 / 3 * pi * r * r * r)));
   const double ro = 0.05;
-  CHECK(mass("object") == doctest::Approx(1e-5 * (4.0 / 3 * pi * ro * ro * ro + pi * ro * ro * 0.1)));
+  CHECK(mass("object") ==
+        doctest::Approx(1e-5 * (4.0 / 3 * pi * ro * ro * ro + pi * ro * ro * 0.1)));
   CHECK(mass("goal") == doctest::Approx(1e-5 * pi * 0.08 * 0.08 * 0.002));
 }
 
@@ -141,8 +145,8 @@ TEST_CASE("Pusher-v4: reward_dist, reward_ctrl, reward_near and the observation 
   env.reset(0, obs);
   // A fixed state: the shoulder lowered to the table, the object between the fingers, and the
   // arm panning towards +y, so that the fingers push the object from the first step.
-  const std::vector<double> state = {0, 0.4, 0, 0, 0, 0, 0, -0.55, 0.399, 0, 0,
-                                     1, 0, 0.1, -0.1, 0.2, 0, -0.2, 0, 0, 0, 0};
+  const std::vector<double> state = {0, 0.4, 0,   0,    0,   0, 0,    -0.55, 0.399, 0, 0,   // qpos
+                                     1, 0,   0.1, -0.1, 0.2, 0, -0.2, 0,     0,     0, 0};  // qvel
   env.set_state(state);
   int moved_during_step = 0;
   for (int t = 0; t < 60; ++t) {
@@ -183,7 +187,8 @@ TEST_CASE("Pusher-v4: reward_dist, reward_ctrl, reward_near and the observation 
   CHECK(env.data().qpos[10] == 0);
 }
 
-TEST_CASE("Pusher-v4's reset puts the arm at qpos0 and the object by rejection, away from the goal") {
+TEST_CASE(
+    "Pusher-v4's reset puts the arm at qpos0 and the object by rejection, away from the goal") {
   Pusher env;
   std::vector<float> obs(23);
   double y_min = 0, x_min = 0, x_max = 0, v_max = 0;
@@ -294,7 +299,8 @@ TEST_CASE("a Pusher-v4 state holds the body positions the next reward reads") {
                        std::invalid_argument);
   std::vector<double> bad = s;
   bad[40] = kNaN;
-  CHECK_THROWS_WITH_AS(other.set_state(bad), "Pusher-v4: state value 40 is nan; a state must be finite",
+  CHECK_THROWS_WITH_AS(other.set_state(bad),
+                       "Pusher-v4: state value 40 is nan; a state must be finite",
                        std::invalid_argument);
   CHECK(other.state() == before);
 }
