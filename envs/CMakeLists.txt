@@ -25,7 +25,9 @@ add_library(orthorl_envs
   mujoco/hopper.cpp
   mujoco/walker2d.cpp
   mujoco/humanoid.cpp
-  mujoco/reacher.cpp)
+  mujoco/reacher.cpp
+
+  mujoco/pusher.cpp)
 add_library(orthorl::envs ALIAS orthorl_envs)
 target_link_libraries(orthorl_envs PUBLIC orthorl::tensor mujoco::mujoco)
 # MuJoCo's model files are read from the source tree, from any working directory.
@@ -37,6 +39,8 @@ set_source_files_properties(classic/acrobot.cpp classic/pendulum.cpp mujoco/huma
 # Reacher's reset noise, distance and ctrl cost are rounded alike in every build (no FMA
 # contraction), so that its golden trace holds in the release and the sanitizer builds.
 set_source_files_properties(mujoco/reacher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Pusher's reward is a weighted sum of distances in NumPy's operation order: no FMA contraction.
+set_source_files_properties(mujoco/pusher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # CartPole's four Euler updates stay scalar: packed into one 4-wide add they make the next step's
 # theta, and so its sin and cos, wait for this step's x_dot at the end of the longest chain, and
 # consecutive steps can no longer overlap in the pipeline (BM_Env_step/CartPole-v1 shows it).

@@ -9,6 +9,7 @@
 #include "envs/mujoco/hopper.hpp"
 #include "envs/mujoco/humanoid.hpp"
 #include "envs/mujoco/mujoco_options.hpp"
+#include "envs/mujoco/pusher.hpp"
 #include "envs/mujoco/reacher.hpp"
 #include "envs/mujoco/walker2d.hpp"
 #include "tensor/error.hpp"
@@ -58,6 +59,7 @@ constexpr Registration kRegistry[] = {
     {"Walker2d-v4", mujoco<Walker2d>},
     {"Reacher-v4", mujoco<Reacher>},
     {"Humanoid-v4", mujoco<Humanoid>},
+    {"Pusher-v4", mujoco<Pusher>},
 };
 
 std::string known_ids() {

@@ -26,6 +26,9 @@ set_source_files_properties(envs/test_pendulum.cpp PROPERTIES COMPILE_OPTIONS -f
 set_source_files_properties(envs/test_humanoid.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # So is Reacher-v4's (envs/test_reacher.cpp), against an env compiled without FMA contraction.
 set_source_files_properties(envs/test_reacher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Pusher's reward terms are computed by hand in NumPy's operation order, as the env does (next to
+# test_mujoco_tasks.cpp, which checks the other MuJoCo tasks).
+set_source_files_properties(envs/test_pusher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 orthorl_test_suite(autograd orthorl::autograd)
 orthorl_test_suite(nn orthorl::nn)
 orthorl_test_suite(rl orthorl::rl)

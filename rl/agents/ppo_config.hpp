@@ -97,6 +97,9 @@ PpoExperiment ppo_reacher_defaults();
 // and why in ppo_config.cpp.
 PpoExperiment ppo_humanoid_defaults();
 
+// The same table's Pusher column for Pusher-v4, scaled as ppo_mujoco_defaults; ppo_config.cpp.
+PpoExperiment ppo_pusher_defaults();
+
 // Range checks of every part; InputError naming the key, its value and what is accepted.
 void validate(const PpoExperiment& c);
 // What makes the run other than asked (one sentence each; empty if nothing): a budget below
