@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "tensor/archive.hpp"
 
 namespace orthorl::envs {
 
@@ -30,14 +29,15 @@ double distance(const double* a, const double* b) {
   return std::sqrt(x * x + y * y + z * z);
 }
 
-int first_not_finite(std::span<const double> xs) {
-  for (size_t i = 0; i < xs.size(); ++i)
-    if (!std::isfinite(xs[i])) return int(i);
-  return -1;
-}
 }  // namespace
 
-Pusher::Pusher() : MujocoEnv({"Pusher-v4", "pusher.xml", kFrameSkip, kMaxEpisodeSteps, kObsSize}) {
+Pusher::Pusher()
+    : MujocoEnv({"Pusher-v4",
+                 "pusher.xml",
+                 kFrameSkip,
+                 kMaxEpisodeSteps,
+                 kObsSize,
+                 {kBodyNames[0], kBodyNames[1], kBodyNames[2]}}) {
   for (int b = 0; b < kBodies; ++b) {
     bodies_[b] = mj_name2id(&model(), mjOBJ_BODY, kBodyNames[b]);
     if (bodies_[b] < 0)
@@ -73,7 +73,7 @@ void Pusher::observe(std::span<float> obs) const {
     for (int c = 0; c < 3; ++c) obs[j++] = float(d.xpos[3 * b + c]);
 }
 
-StepResult Pusher::step(ActionView action, std::span<float> obs) {
+void Pusher::before_step(std::span<const float>) {
   // v4 charges the distances of the positions the simulation holds before it steps.
   const mjData& d = data();
   const double* tips = d.xpos + 3 * bodies_[0];
@@ -81,7 +81,6 @@ StepResult Pusher::step(ActionView action, std::span<float> obs) {
   const double* goal = d.xpos + 3 * bodies_[2];
   reward_near_ = -distance(object, tips);
   reward_dist_ = -distance(object, goal);
-  return MujocoEnv::step(action, obs);
 }
 
 StepResult Pusher::evaluate(std::span<const double>, std::span<const float> action) {
@@ -92,59 +91,6 @@ StepResult Pusher::evaluate(std::span<const double>, std::span<const float> acti
   StepResult r;
   r.reward = reward_dist_ + kCtrlWeight * reward_ctrl + kNearWeight * reward_near_;
   return r;
-}
-
-std::vector<double> Pusher::body_positions() const {
-  std::vector<double> xyz;
-  for (const int b : bodies_) xyz.insert(xyz.end(), data().xpos + 3 * b, data().xpos + 3 * b + 3);
-  return xyz;
-}
-
-void Pusher::set_body_positions(std::span<const double> xyz) {
-  for (int b = 0; b < kBodies; ++b)
-    for (int c = 0; c < 3; ++c) data().xpos[3 * bodies_[b] + c] = xyz[3 * b + c];
-}
-
-std::vector<double> Pusher::state() const {
-  std::vector<double> s = MujocoEnv::state();
-  const std::vector<double> xyz = body_positions();
-  s.insert(s.end(), xyz.begin(), xyz.end());
-  return s;
-}
-
-void Pusher::set_state(std::span<const double> s) {
-  const size_t nq = size_t(model().nq), nv = size_t(model().nv);
-  const size_t full = nq + 2 * nv, with_bodies = full + 3 * kBodies;
-  if (s.size() != with_bodies) {
-    if (s.size() != nq + nv && s.size() != full)
-      throw std::invalid_argument(
-          "Pusher-v4: state has " + std::to_string(s.size()) + " values, expected " +
-          std::to_string(nq + nv) + " (qpos, qvel), " + std::to_string(full) +
-          " (qpos, qvel, qacc_warmstart) or " + std::to_string(with_bodies) +
-          " (qpos, qvel, qacc_warmstart, the positions of tips_arm, object and goal)");
-    return MujocoEnv::set_state(s);
-  }
-  // The positions are checked before MujocoEnv checks and sets the rest.
-  const std::span<const double> xyz = s.subspan(full);
-  if (const int i = first_not_finite(xyz); i >= 0)
-    throw std::invalid_argument("Pusher-v4: state value " + std::to_string(full + i) + " is " +
-                                std::to_string(xyz[i]) + "; a state must be finite");
-  MujocoEnv::set_state(s.first(full));
-  set_body_positions(xyz);
-}
-
-void Pusher::archive(Archive& ar) {
-  MujocoEnv::archive(ar);
-  std::vector<double> xyz = body_positions();
-  ar("body_xpos", xyz);
-  if (!ar.reading()) return;
-  if (xyz.size() != 3 * kBodies)
-    ar.fail("body_xpos", std::to_string(xyz.size()) + " values stored; Pusher-v4 has " +
-                             std::to_string(3 * kBodies) + " (tips_arm, object, goal)");
-  if (const int i = first_not_finite(xyz); i >= 0)
-    ar.fail("body_xpos", "value " + std::to_string(i) + " is " + std::to_string(xyz[i]) +
-                             "; a position is finite");
-  set_body_positions(xyz);
 }
 
 }  // namespace orthorl::envs

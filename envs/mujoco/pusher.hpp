@@ -14,11 +14,9 @@
 //   qvel = U(-0.005, 0.005) each, then the last 4 (object and goal) set to 0.
 //
 // Body positions lag qpos by one substep after a step (MujocoEnv's step has no mj_forward after
-// it), and the next step's reward reads them: the state and the checkpoint therefore also hold
-// the positions of tips_arm, object and goal, so that a set or restored state continues the
-// same rewards. state() is qpos, qvel, qacc_warmstart, then those 9 positions; set_state takes
-// that (restoring the positions after mj_forward), or MujocoEnv's two shorter forms (positions
-// from mj_forward, as Gymnasium's set_state gives them).
+// it), and the next step's reward reads them: tips_arm, object and goal are the task's lagged
+// bodies, so the state (qpos, qvel, qacc_warmstart, then their 9 coordinates) and the
+// checkpoint hold them (MujocoEnv).
 #pragma once
 
 #include <array>
@@ -33,18 +31,12 @@ class Pusher : public MujocoEnv {
 
   Pusher();
 
-  StepResult step(ActionView action, std::span<float> obs) override;
-  std::vector<double> state() const override;
-  void set_state(std::span<const double> s) override;
-  void archive(Archive& ar) override;
 
  private:
   void reset_model(Rng& rng) override;
   void observe(std::span<float> obs) const override;
+  void before_step(std::span<const float> action) override;
   StepResult evaluate(std::span<const double> qpos_before, std::span<const float> action) override;
-  // The 9 coordinates of the three bodies now, and written back.
-  std::vector<double> body_positions() const;
-  void set_body_positions(std::span<const double> xyz);
 
   std::array<int, kBodies> bodies_{};         // body ids of tips_arm, object, goal
   double reward_near_ = 0, reward_dist_ = 0;  // of the step being taken, from before it

@@ -293,9 +293,9 @@ TEST_CASE("a Pusher-v4 state holds the body positions the next reward reads") {
   // Another length, or a position that is not finite, is refused before anything changes.
   const std::vector<double> before = other.state();
   CHECK_THROWS_WITH_AS(other.set_state(std::vector<double>(5, 0.0)),
-                       "Pusher-v4: state has 5 values, expected 22 (qpos, qvel), 33 (qpos, "
-                       "qvel, qacc_warmstart) or 42 (qpos, qvel, qacc_warmstart, the positions "
-                       "of tips_arm, object and goal)",
+                       "Pusher-v4: state has 5 values, expected 22 (qpos, qvel) or 33 (qpos, "
+                       "qvel, qacc_warmstart) or 42 (qpos, qvel, qacc_warmstart, the lagged "
+                       "bodies' xpos)",
                        std::invalid_argument);
   std::vector<double> bad = s;
   bad[40] = kNaN;
@@ -315,7 +315,7 @@ TEST_CASE("a Pusher-v4 checkpoint holds the body positions and continues bit for
   for (const auto& [name, bytes] : orthorl::Archive::reader(snap, "snapshot").entries())
     names.push_back(name);
   REQUIRE(!names.empty());
-  CHECK(names.back() == "body_xpos");
+  CHECK(names.back() == "lagged_xpos");
   copy.restore(snap);
   CHECK(copy.snapshot() == snap);
   for (int t = 37; t < 100; ++t) {
