@@ -28,7 +28,8 @@ namespace orthorl::cli {
 namespace {
 constexpr const char* kOptionHelp =
     "env option key=value, repeatable; MinAtar takes sticky_action_prob=P, actions=minimal|full, "
-    "difficulty_ramping=on|off, max_episode_steps=N; classic control takes none";
+    "difficulty_ramping=on|off, max_episode_steps=N; MuJoCo tasks take action_repeat=N, "
+    "max_episode_steps=N; classic control takes none";
 
 // What every env subcommand takes: the id and its options.
 struct EnvArgs {
