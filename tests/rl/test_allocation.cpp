@@ -298,14 +298,9 @@ TEST_CASE("a steady-state PPO iteration at the preset's shapes allocates nothing
   }
 }
 
-TEST_CASE("a steady-state continuous PPO iteration (Gaussian head, observation normaliser, "
-          "MuJoCo) allocates nothing") {
-  orthorl::rl::PpoExperiment c = orthorl::rl::ppo_mujoco_defaults("HalfCheetah-v4");
-  c.run.num_envs = 4;  // 4 x 20 steps, 4 minibatches of 20 rows
-  c.algo.num_minibatches = 4;
-  c.algo.update_epochs = 2;
-  orthorl::rl::PpoAgent agent(c, 7);
-  agent.start(7);
+// Three iterations that grow every buffer, then two counted ones: no operator new, no malloc.
+template <typename Agent>
+void check_steady_iterations_allocate_nothing(Agent& agent) {
   for (int i = 0; i < 3; ++i) agent.iterate();
   long news = 0, mallocs = 0;
   {
@@ -319,6 +314,17 @@ TEST_CASE("a steady-state continuous PPO iteration (Gaussian head, observation n
   CHECK(mallocs == 0);
 }
 
+TEST_CASE("a steady-state continuous PPO iteration (Gaussian head, observation normaliser, "
+          "MuJoCo) allocates nothing") {
+  orthorl::rl::PpoExperiment c = orthorl::rl::ppo_mujoco_defaults("HalfCheetah-v4");
+  c.run.num_envs = 4;  // 4 x 20 steps, 4 minibatches of 20 rows
+  c.algo.num_minibatches = 4;
+  c.algo.update_epochs = 2;
+  orthorl::rl::PpoAgent agent(c, 7);
+  agent.start(7);
+  check_steady_iterations_allocate_nothing(agent);
+}
+
 TEST_CASE("a steady-state PQN iteration (rollout, lambda-returns, every minibatch) allocates "
           "nothing") {
   orthorl::rl::PqnExperiment c = orthorl::rl::pqn_defaults("Breakout-MinAtar");
@@ -328,17 +334,7 @@ TEST_CASE("a steady-state PQN iteration (rollout, lambda-returns, every minibatc
   c.network.encoder_width = 64;
   orthorl::rl::PqnAgent agent(c, 5);
   agent.start(5);
-  for (int i = 0; i < 3; ++i) agent.iterate();
-  long news = 0, mallocs = 0;
-  {
-    AllocationCount count;
-    agent.iterate();
-    agent.iterate();
-    news = count.new_calls();
-    mallocs = count.malloc_calls();
-  }
-  CHECK(news == 0);
-  CHECK(mallocs == 0);
+  check_steady_iterations_allocate_nothing(agent);
 }
 
 TEST_CASE("the DQN update lowers its TD loss on a fixed minibatch") {
