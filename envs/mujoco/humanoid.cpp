@@ -171,6 +171,7 @@ StepResult Humanoid::evaluate(std::span<const double> /*qpos_before*/,
   add_info("distance_from_origin", std::sqrt(after[0] * after[0] + after[1] * after[1]));
   add_info("x_velocity", x_velocity);
   add_info("y_velocity", y_velocity);
+  add_info("forward_reward", forward_reward);
   StepResult r;
   r.reward = (forward_reward + healthy_reward) - ctrl_cost;
   r.terminated = !(kHealthyZLow < z && z < kHealthyZHigh);

@@ -13,9 +13,8 @@
 //   after the step; reward_alive = 5 on every step, the terminating one included (v4);
 //   ctrl_cost = 0.1 sum(ctrl^2), NumPy's pairwise sum. No contact cost: v4 leaves it out.
 //   Info: reward_linvel, reward_quadctrl (= -ctrl_cost), reward_alive, x_position and
-//   y_position (of c after), distance_from_origin (|c after| in x-y), x_velocity, y_velocity.
-//   Gymnasium's ninth entry, forward_reward, repeats reward_linvel and is left out: MujocoEnv
-//   holds eight entries.
+//   y_position (of c after), distance_from_origin (|c after| in x-y), x_velocity, y_velocity,
+//   and forward_reward (= reward_linvel, as Gymnasium repeats it).
 // - Terminated when qpos[2] (the torso's height) after the step leaves (1.0, 2.0); truncated on
 //   step 1000.
 // - Reset: qpos = qpos0 + U(-1e-2, 1e-2) each (the quaternion too; MuJoCo normalises it in qpos

@@ -139,7 +139,8 @@ StepResult MujocoEnv::step(ActionView action, std::span<float> obs) {
     r.terminated = next.terminated;
     r.truncated = next.truncated;
     for (int j = 0; j < n_info_; ++j) {
-      const bool reward_term = std::string_view(info_[j].name).starts_with("reward");
+      const std::string_view name = info_[j].name;
+      const bool reward_term = name.starts_with("reward") || name.ends_with("_reward");
       sum[j].value = reward_term ? sum[j].value + info_[j].value : info_[j].value;
     }
   }

@@ -21,7 +21,8 @@
 //   lag its qpos: mj_forward cannot give them back, so the state and the archive carry them.
 // - Options (mujoco_options.hpp, set before the first reset): action_repeat = N runs that step
 //   N times with the same action and reports one step: the rewards summed, the info's reward
-//   terms ("reward_*") summed and its other entries the last repeat's, the flags and the
+//   terms ("reward_*" and Humanoid's "forward_reward") summed and its other entries the last
+//   repeat's, the flags and the
 //   observation the last repeat's; a repeat that ends the episode ends the step. The time limit
 //   (max_episode_steps, default the task's) counts repeats, so steps() does too. N = 1 is the
 //   plain step, bit for bit.
@@ -75,7 +76,7 @@ struct InfoItem {
 
 class MujocoEnv : public Env {
  public:
-  static constexpr int kMaxInfo = 8;
+  static constexpr int kMaxInfo = 12;  // Humanoid-v4 has 9
 
   std::string id() const override { return task_.id; }
   const Space& observation_space() const override { return obs_space_; }

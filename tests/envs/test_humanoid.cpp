@@ -143,6 +143,13 @@ Walk walk_by_hand(Humanoid& env, double gain, int limit) {
           std::sqrt(after[0] * after[0] + after[1] * after[1]));
     CHECK(info(env, "x_velocity") == x_velocity);
     CHECK(info(env, "y_velocity") == y_velocity);
+    CHECK(info(env, "forward_reward") == forward);
+    // Gymnasium's nine entries, in its order.
+    std::vector<std::string> names;
+    for (const envs::InfoItem& item : env.info()) names.emplace_back(item.name);
+    CHECK(names == std::vector<std::string>{"reward_linvel", "reward_quadctrl", "reward_alive",
+                                            "x_position", "y_position", "distance_from_origin",
+                                            "x_velocity", "y_velocity", "forward_reward"});
     // v4: no contact cost in the reward.
     CHECK(r.reward == (forward + 5.0) - ctrl_cost);
     CHECK(r.terminated == !(1.0 < d.qpos[2] && d.qpos[2] < 2.0));
@@ -248,6 +255,29 @@ TEST_CASE("Humanoid-v4: every reward term, the termination and the observation m
   const Walk high = walk_by_hand(env, 1.0, 10);
   CHECK(high.steps == 1);
   CHECK(high.terminated);
+}
+
+TEST_CASE("Humanoid-v4 under action_repeat=2 sums both reward terms named so, forward_reward too") {
+  Humanoid plain, repeated;
+  repeated.set_options({.action_repeat = 2});
+  std::vector<float> obs_p(kObs), obs_r(kObs);
+  plain.reset(3, obs_p);
+  repeated.reset(3, obs_r);
+  for (int t = 0; t < 3; ++t) {
+    CAPTURE(t);
+    const std::vector<float> a = action_at(t);
+    double linvel = 0, forward = 0;
+    for (int k = 0; k < 2; ++k) {
+      plain.step(std::span<const float>(a), obs_p);
+      linvel = k == 0 ? info(plain, "reward_linvel") : linvel + info(plain, "reward_linvel");
+      forward = k == 0 ? info(plain, "forward_reward") : forward + info(plain, "forward_reward");
+    }
+    repeated.step(std::span<const float>(a), obs_r);
+    REQUIRE(obs_r == obs_p);
+    CHECK(info(repeated, "reward_linvel") == linvel);
+    CHECK(info(repeated, "forward_reward") == forward);
+    CHECK(info(repeated, "x_velocity") == info(plain, "x_velocity"));  // the last repeat's
+  }
 }
 
 TEST_CASE("Humanoid-v4's reset draws U(-1e-2, 1e-2) around qpos0 and zero velocity") {
