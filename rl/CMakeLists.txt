@@ -8,7 +8,7 @@ add_library(orthorl_rl
   agents/ppo.cpp agents/ppo_config.cpp agents/obs_normalizer.cpp agents/pqn.cpp
   agents/pqn_config.cpp
   experiments/manifold.cpp experiments/presets.cpp experiments/report.cpp
-  experiments/statistics.cpp experiments/sweep.cpp)
+  experiments/report_format.cpp experiments/statistics.cpp experiments/sweep.cpp)
 add_library(orthorl::rl ALIAS orthorl_rl)
 target_link_libraries(orthorl_rl PUBLIC orthorl::nn orthorl::envs nlohmann_json::nlohmann_json)
 # What built this binary, recorded in every config.json and printed by --version

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -80,11 +79,6 @@ std::optional<Variant> parse_variant(const std::string& name) {
   const auto [p, ec] = std::from_chars(base.data() + at + 2, end, v.k);
   if (ec != std::errc() || p != end || v.k < 1 || v.base() != base) return std::nullopt;
   return v;
-}
-
-// The name of one k_min cell: the env, and its setting when the sweep has a grid.
-std::string cell_name(const std::string& env, const std::string& setting) {
-  return setting.empty() ? env : env + "+" + setting;
 }
 
 // "seed<s>" -> s.
@@ -369,53 +363,6 @@ json rliable_scores(const std::map<GroupKey, Group>& groups, const std::vector<s
   return scores;
 }
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
-
-std::string confidence_text(const EnvKMin& m) {
-  const std::string seeds =
-      std::to_string(m.fewest_seeds) + (m.fewest_seeds == 1 ? " seed" : " seeds");
-  return "its cells have as few as " + seeds + ", fewer than the paper's protocol of " +
-         std::to_string(kProtocolSeeds);
-}
-
-std::string k_text(const ReportRow& r) {
-  return r.projection == "none" ? "-" : std::to_string(r.k);
-}
-
-std::string k_min_text(const EnvKMin& m) {
-  std::string s = m.k_min ? std::to_string(*m.k_min) : "none (" + m.note + ")";
-  if (m.fewest_seeds > 0 && m.low_confidence())
-    s += " (low confidence: " + confidence_text(m) + ")";
-  return s;
-}
-
-// The caveats of the table, each once, with the cells it applies to (or "every cell").
-std::vector<std::string> caveat_lines(const Report& report) {
-  std::vector<std::pair<std::string, std::vector<std::string>>> caveats;  // caveat -> cells
-  for (const ReportRow& r : report.table) {
-    if (r.caveat.empty()) continue;
-    auto it = std::find_if(caveats.begin(), caveats.end(),
-                           [&](const auto& c) { return c.first == r.caveat; });
-    if (it == caveats.end()) it = caveats.insert(caveats.end(), {r.caveat, {}});
-    it->second.push_back(r.env + "/" + r.variant);
-  }
-  std::vector<std::string> lines;
-  for (const auto& [caveat, cells] : caveats) {
-    std::string where;
-    if (cells.size() == report.table.size()) {
-      where = "every cell";
-    } else {
-      for (const std::string& c : cells) where += (where.empty() ? "" : ", ") + c;
-    }
-    lines.push_back(where + ": " + caveat);
-  }
-  return lines;
-}
-
 }  // namespace
 
 Report write_report(const std::string& sweep_dir, const ReportOptions& options) {
@@ -477,7 +424,7 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
                               {"ci_low", r.iqm.low},
                               {"ci_high", r.iqm.high},
                               {"recovers", m.baseline && recovers(*m.baseline, r.iqm)}});
-    k_min[cell_name(env, setting)] = {
+    k_min[m.cell()] = {
         {"env", env},
         {"setting", setting},
         {"k_min", m.k_min ? json(*m.k_min) : json(nullptr)},
@@ -487,7 +434,7 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
         {"note", m.note},
         {"fewest_seeds", m.fewest_seeds},
         {"low_confidence", m.fewest_seeds > 0 && m.low_confidence()},
-        {"confidence_note", m.fewest_seeds > 0 && m.low_confidence() ? confidence_text(m) : ""}};
+        {"confidence_note", m.confidence_note()}};
     report.k_min.push_back(std::move(m));
   }
 
@@ -536,74 +483,6 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
   atomic_write_file(out_dir + "/scores_rliable.json", rliable.dump(1) + "\n");
   atomic_write_file(out_dir + "/report.md", format_report_markdown(report));
   return report;
-}
-
-namespace {
-
-// Whether the table has a --grid setting column.
-bool has_settings(const Report& report) {
-  return std::any_of(report.table.begin(), report.table.end(),
-                     [](const ReportRow& r) { return !r.setting.empty(); });
-}
-
-}  // namespace
-
-std::string format_report(const Report& report) {
-  const bool settings = has_settings(report);
-  size_t width = 7;  // "setting"
-  for (const ReportRow& r : report.table) width = std::max(width, r.setting.size());
-  std::string out;
-  char line[256];
-  auto setting_column = [&](const std::string& s) {
-    return settings ? s + std::string(width + 1 - s.size(), ' ') : std::string();
-  };
-  std::snprintf(line, sizeof line, "%-20s %s%-10s %4s %6s %10s %10s %10s\n", "env",
-                setting_column("setting").c_str(), "projection", "k", "seeds", "IQM", "CI low",
-                "CI high");
-  out += line;
-  for (const ReportRow& r : report.table) {
-    std::snprintf(line, sizeof line, "%-20s %s%-10s %4s %6zu %10s %10s %10s\n", r.env.c_str(),
-                  setting_column(r.setting).c_str(), r.projection.c_str(), k_text(r).c_str(),
-                  r.seeds.size(), number(r.iqm.point).c_str(), number(r.iqm.low).c_str(),
-                  number(r.iqm.high).c_str());
-    out += line;
-  }
-  for (const std::string& c : caveat_lines(report)) out += "caveat, " + c + "\n";
-  out += "\n";
-  for (const EnvKMin& m : report.k_min)
-    out += "k_min " + cell_name(m.env, m.setting) + ": " + k_min_text(m) + "\n";
-  out += std::to_string(report.finished_runs) + " runs finished, " +
-         std::to_string(report.unfinished.size()) + " unfinished\n";
-  return out;
-}
-
-std::string format_report_markdown(const Report& report) {
-  const bool settings = has_settings(report);
-  std::string out = settings ? "| env | setting | projection | k | seeds | IQM | CI low | CI high |\n"
-                               "|---|---|---|---:|---:|---:|---:|---:|\n"
-                             : "| env | projection | k | seeds | IQM | CI low | CI high |\n"
-                               "|---|---|---:|---:|---:|---:|---:|\n";
-  for (const ReportRow& r : report.table)
-    out += "| " + r.env + " | " + (settings ? r.setting + " | " : "") + r.projection + " | " +
-           k_text(r) + " | " + std::to_string(r.seeds.size()) + " | " + number(r.iqm.point) +
-           " | " + number(r.iqm.low) + " | " + number(r.iqm.high) + " |\n";
-  out += "\n";
-  for (const std::string& c : caveat_lines(report)) out += "Caveat, " + c + ".\n\n";
-  for (const EnvKMin& m : report.k_min)
-    out += "- k_min " + cell_name(m.env, m.setting) + ": " + k_min_text(m) + "\n";
-  out += "\n" + std::to_string(report.finished_runs) + " runs finished, " +
-         std::to_string(report.unfinished.size()) + " unfinished.\n";
-  return out;
-}
-
-std::string few_seeds_note(int seeds) {
-  if (seeds >= kProtocolSeeds) return "";
-  return "This sweep ran " + std::to_string(seeds) + (seeds == 1 ? " seed" : " seeds") +
-         " per k; the README's headline k_min comes from " + std::to_string(kProtocolSeeds) +
-         ", the paper's protocol. " + few_runs_caveat(seeds, kDefaultConfidence) +
-         ". k_min compares each k's interval with the baseline's, so one seed that learns late "
-         "can move k_min either way: rerun with more seeds (--seeds " +
-         std::to_string(kProtocolSeeds) + ") for the paper's figure.";
 }
 
 }  // namespace orthorl::rl

@@ -71,6 +71,10 @@ struct EnvKMin {
   int fewest_seeds = 0;              // fewest seeds of the cells k_min compares
   // Below the paper's protocol (kProtocolSeeds per cell), k_min is low-confidence.
   bool low_confidence() const { return fewest_seeds < kProtocolSeeds; }
+  // The cell's name: the env, and "+setting" when the sweep has a grid.
+  std::string cell() const;
+  // Why k_min is low-confidence, in words; empty when it is not (or no cell was compared).
+  std::string confidence_note() const;
 };
 
 struct Report {
