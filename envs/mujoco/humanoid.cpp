@@ -3,21 +3,17 @@
 // contraction, as NumPy multiplies and adds apart).
 #include "envs/mujoco/humanoid.hpp"
 
-#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
-#include "tensor/archive.hpp"
 
 namespace orthorl::envs {
 
 namespace {
 constexpr int kFrameSkip = 5;
 constexpr int kNu = 17;   // the model's actuators
-constexpr int kQuat = 3;  // qpos[3:7]: the root's quaternion
 constexpr int kMaxEpisodeSteps = 1000;
 // qpos[2:] 22, qvel 23, cinert 140, cvel 84, qfrc_actuator 23, cfrc_ext 84
 constexpr int kObsSize = 376;
@@ -51,7 +47,8 @@ double numpy_sum(std::span<const double> xs) {
 }  // namespace
 
 Humanoid::Humanoid()
-    : MujocoEnv({"Humanoid-v4", "humanoid.xml", kFrameSkip, kMaxEpisodeSteps, kObsSize}) {
+    : MujocoEnv({"Humanoid-v4", "humanoid.xml", kFrameSkip, kMaxEpisodeSteps, kObsSize,
+                 /*lagged_bodies=*/{}, /*lagged_xipos=*/true}) {
   // The observation's size follows the model's: (nq - 2) + nv + 22 nbody + nv.
   const mjModel& m = model();
   if (m.nu != kNu || (m.nq - 2) + 2 * m.nv + 22 * m.nbody != kObsSize)
@@ -73,60 +70,7 @@ std::array<double, 2> Humanoid::mass_center() const {
   return {x / mass, y / mass};
 }
 
-void Humanoid::reset(std::optional<uint64_t> seed, std::span<float> obs) {
-  MujocoEnv::reset(seed, obs);
-  center_ = mass_center();
-}
-
-std::vector<double> Humanoid::state() const {
-  std::vector<double> s = MujocoEnv::state();
-  s.insert(s.end(), center_.begin(), center_.end());
-  return s;
-}
-
-void Humanoid::set_state(std::span<const double> s) {
-  const size_t nq = size_t(model().nq), nv = size_t(model().nv);
-  const size_t full = nq + 2 * nv;
-  if (s.size() != nq + nv && s.size() != full && s.size() != full + 2)
-    throw std::invalid_argument(id() + ": state has " + std::to_string(s.size()) +
-                                " values, expected " + std::to_string(nq + nv) + " (qpos, qvel), " +
-                                std::to_string(full) + " (qpos, qvel, qacc_warmstart) or " +
-                                std::to_string(full + 2) +
-                                " (qpos, qvel, qacc_warmstart, the mass centre's x and y)");
-  if (s.size() < full + 2) {
-    MujocoEnv::set_state(s);
-    center_ = mass_center();
-    return;
-  }
-  // The stored mass centre, checked before anything changes.
-  for (size_t i = full; i < full + 2; ++i)
-    if (!std::isfinite(s[i]))
-      throw std::invalid_argument(id() + ": state value " + std::to_string(i) + " is " +
-                                  std::to_string(s[i]) + "; a state must be finite");
-  // mj_forward normalised the root quaternion in qpos in place, which is not idempotent in the
-  // last bit: the stored qpos goes back, so that the next step normalises it as the original did.
-  MujocoEnv::set_state(s.first(full));
-  std::copy(s.begin(), s.begin() + nq, data().qpos);
-  center_ = {s[full], s[full + 1]};
-}
-
-void Humanoid::archive(Archive& ar) {
-  // MujocoEnv's fields, then the mass centre and the root quaternion as stored: MujocoEnv's
-  // restore runs mj_forward, which normalises the quaternion in qpos in place.
-  MujocoEnv::archive(ar);
-  std::vector<double> center(center_.begin(), center_.end());
-  std::vector<double> quat(data().qpos + kQuat, data().qpos + kQuat + 4);
-  ar("mass_center", center)("root_quaternion", quat);
-  if (!ar.reading()) return;
-  const auto finite = [](const std::vector<double>& v) {
-    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-  };
-  if (center.size() != 2 || !finite(center))
-    ar.fail("mass_center", "expected 2 finite values (x, y)");
-  if (quat.size() != 4 || !finite(quat)) ar.fail("root_quaternion", "expected 4 finite values");
-  center_ = {center[0], center[1]};
-  std::copy(quat.begin(), quat.end(), data().qpos + kQuat);
-}
+void Humanoid::before_step(std::span<const float> /*action*/) { before_ = mass_center(); }
 
 void Humanoid::reset_model(Rng& rng) {
   mjData& d = data();
@@ -153,9 +97,8 @@ StepResult Humanoid::evaluate(std::span<const double> /*qpos_before*/,
                               std::span<const float> /*action*/) {
   const mjData& d = data();
   const std::array<double, 2> after = mass_center();
-  const double x_velocity = (after[0] - center_[0]) / dt();
-  const double y_velocity = (after[1] - center_[1]) / dt();
-  center_ = after;
+  const double x_velocity = (after[0] - before_[0]) / dt();
+  const double y_velocity = (after[1] - before_[1]) / dt();
   // ctrl holds the raw action in float64 (MuJoCo clamps the force only).
   std::array<double, kNu> ctrl_sq;
   for (int i = 0; i < kNu; ++i) ctrl_sq[i] = d.ctrl[i] * d.ctrl[i];

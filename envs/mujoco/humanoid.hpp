@@ -19,19 +19,13 @@
 //   step 1000.
 // - Reset: qpos = qpos0 + U(-1e-2, 1e-2) each (the quaternion too; MuJoCo normalises it in qpos
 //   in place), then qvel = U(-1e-2, 1e-2) each.
-// - State: the step's "before" mass centre comes from xipos as the previous step left them (one
-//   substep behind qpos), which qpos and qvel do not determine. state() is therefore MujocoEnv's
-//   (qpos, qvel, qacc_warmstart) followed by that mass centre (x, y): nq + 2 nv + 2 values, and
-//   set_state of those replays the trajectory exactly: after its mj_forward it puts the given
-//   qpos back, since mj_forward normalises the root quaternion in qpos in place and that is not
-//   idempotent in the last bit. set_state of MujocoEnv's shorter states keeps Gymnasium's
-//   set_state (mj_forward, the quaternion normalised) and takes the mass centre of the set
-//   state. The checkpoint adds the mass centre and the root quaternion as stored
-//   ("mass_center", "root_quaternion") to MujocoEnv's fields, for the same reasons.
+// - State and checkpoint: the step's "before" mass centre comes from xipos as the previous step
+//   left them (one substep behind qpos), which qpos and qvel do not determine: the task's
+//   lagged positions are every body's xipos (MujocoTask::lagged_xipos), so state() is nq + 2 nv
+//   + 3 nb values, and a set state replays the trajectory exactly (MujocoEnv).
 #pragma once
 
 #include <array>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -42,21 +36,17 @@ namespace orthorl::envs {
 class Humanoid : public MujocoEnv {
  public:
   Humanoid();
-  void reset(std::optional<uint64_t> seed, std::span<float> obs) override;
-  std::vector<double> state() const override;
-  void set_state(std::span<const double> s) override;
-  void archive(Archive& ar) override;
 
  private:
   void reset_model(Rng& rng) override;
   void observe(std::span<float> obs) const override;
+  // The mass centre the step starts from, as Gymnasium reads it before do_simulation.
+  void before_step(std::span<const float> action) override;
   StepResult evaluate(std::span<const double> qpos_before, std::span<const float> action) override;
   // The bodies' mass centre in x and y from xipos now, as Gymnasium's mass_center computes it.
   std::array<double, 2> mass_center() const;
 
-  // The mass centre the next step's velocity starts from: of xipos as the last reset, set_state
-  // or step left them.
-  std::array<double, 2> center_{};
+  std::array<double, 2> before_{};  // this step's starting mass centre (before_step)
 };
 
 }  // namespace orthorl::envs

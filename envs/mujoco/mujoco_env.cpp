@@ -63,15 +63,18 @@ MujocoEnv::MujocoEnv(MujocoTask task)
   }
 }
 
-std::vector<double> MujocoEnv::lagged_xpos() const {
+std::vector<double> MujocoEnv::lagged_positions() const {
   std::vector<double> xs;
   for (const int b : lagged_) xs.insert(xs.end(), data_->xpos + 3 * b, data_->xpos + 3 * b + 3);
+  xs.insert(xs.end(), data_->xipos, data_->xipos + lagged_xipos_size());
   return xs;
 }
 
-void MujocoEnv::put_lagged_xpos(std::span<const double> xs) {
+void MujocoEnv::put_lagged_positions(std::span<const double> xs) {
   for (size_t i = 0; i < lagged_.size(); ++i)
     std::copy(xs.begin() + 3 * i, xs.begin() + 3 * i + 3, data_->xpos + 3 * lagged_[i]);
+  const std::span<const double> xipos = xs.subspan(3 * lagged_.size());
+  std::copy(xipos.begin(), xipos.end(), data_->xipos);
 }
 
 void MujocoEnv::set_options(const MujocoOptions& options) {
@@ -186,7 +189,7 @@ std::vector<double> MujocoEnv::state() const {
   std::vector<double> s(d.qpos, d.qpos + m.nq);
   s.insert(s.end(), d.qvel, d.qvel + m.nv);
   s.insert(s.end(), d.qacc_warmstart, d.qacc_warmstart + m.nv);
-  const std::vector<double> xs = lagged_xpos();
+  const std::vector<double> xs = lagged_positions();
   s.insert(s.end(), xs.begin(), xs.end());
   return s;
 }
@@ -197,27 +200,31 @@ void MujocoEnv::set_state(std::span<const double> s) {
   // Every value checked before anything changes.
   if (!started_) throw std::logic_error(task_.id + ": set_state() before reset()");
   const size_t short_size = size_t(m.nq + m.nv), warm_size = size_t(m.nq + 2 * m.nv);
-  const size_t full_size = warm_size + 3 * lagged_.size();
+  const size_t lagged_size = 3 * lagged_.size() + lagged_xipos_size();
+  const size_t full_size = warm_size + lagged_size;
   if (s.size() != short_size && s.size() != warm_size && s.size() != full_size)
     throw std::invalid_argument(
         task_.id + ": state has " + std::to_string(s.size()) + " values, expected " +
         std::to_string(short_size) + " (qpos, qvel) or " + std::to_string(warm_size) +
         " (qpos, qvel, qacc_warmstart)" +
-        (lagged_.empty() ? std::string()
-                         : " or " + std::to_string(full_size) +
-                               " (qpos, qvel, qacc_warmstart, the lagged bodies' xpos)"));
+        (lagged_size == 0 ? std::string()
+                          : " or " + std::to_string(full_size) +
+                                " (qpos, qvel, qacc_warmstart, the lagged body positions)"));
   if (const int i = first_not_finite(s); i >= 0)
     throw std::invalid_argument(task_.id + ": state value " + std::to_string(i) + " is " +
                                 std::to_string(s[i]) + "; a state must be finite");
   std::copy(s.begin(), s.begin() + m.nq, d.qpos);
   std::copy(s.begin() + m.nq, s.begin() + m.nq + m.nv, d.qvel);
-  // mj_forward overwrites the warm start with its own solution: a full state's is put back after
-  // it, so that the next step starts the solver where the stored trajectory did.
+  // mj_forward overwrites the warm start with its own solution and normalises quaternions in
+  // qpos: a stored state's qpos and warm start are put back after it, so that the next step
+  // starts where the stored trajectory did.
   std::fill(d.qacc_warmstart, d.qacc_warmstart + m.nv, 0.0);
   mj_forward(&m, &d);
-  if (s.size() >= warm_size)
+  if (s.size() >= warm_size) {
+    std::copy(s.begin(), s.begin() + m.nq, d.qpos);
     std::copy(s.begin() + m.nq + m.nv, s.begin() + warm_size, d.qacc_warmstart);
-  if (s.size() == full_size && !lagged_.empty()) put_lagged_xpos(s.subspan(warm_size));
+  }
+  if (s.size() == full_size && lagged_size > 0) put_lagged_positions(s.subspan(warm_size));
 }
 
 std::string MujocoEnv::render() const {
@@ -238,7 +245,9 @@ void MujocoEnv::archive(Archive& ar) {
   std::vector<double> qpos(d.qpos, d.qpos + m.nq), qvel(d.qvel, d.qvel + m.nv);
   std::vector<double> act(d.act, d.act + m.na);
   std::vector<double> warmstart(d.qacc_warmstart, d.qacc_warmstart + m.nv);
-  std::vector<double> lagged = lagged_xpos();
+  std::vector<double> lagged = lagged_positions();  // the bodies' xpos, then every xipos
+  std::vector<double> xipos(lagged.begin() + std::ptrdiff_t(3 * lagged_.size()), lagged.end());
+  lagged.resize(3 * lagged_.size());
   double time = d.time;
   Rng rng = rng_;
   int t = t_;
@@ -246,6 +255,7 @@ void MujocoEnv::archive(Archive& ar) {
   ar("qpos", qpos)("qvel", qvel)("act", act)("qacc_warmstart", warmstart)("time", time);
   ar("rng", rng)("t", t)("started", started)("ended", ended);
   if (!lagged_.empty()) ar("lagged_xpos", lagged);
+  if (task_.lagged_xipos) ar("lagged_xipos", xipos);
   if (!ar.reading()) return;
 
   // Sizes and finiteness, the stream, then the step count and flags.
@@ -254,10 +264,11 @@ void MujocoEnv::archive(Archive& ar) {
       {"qvel", &qvel},
       {"act", &act},
       {"qacc_warmstart", &warmstart},
-      {"lagged_xpos", &lagged}};
+      {"lagged_xpos", &lagged},
+      {"lagged_xipos", &xipos}};
   const size_t sizes[] = {size_t(m.nq), size_t(m.nv), size_t(m.na), size_t(m.nv),
-                          3 * lagged_.size()};
-  for (int f = 0; f < 5; ++f) {
+                          3 * lagged_.size(), lagged_xipos_size()};
+  for (int f = 0; f < 6; ++f) {
     const auto& [name, values] = fields[f];
     if (values->size() != sizes[f])
       ar.fail(name, std::to_string(values->size()) + " values stored; " + task_.id + " has " +
@@ -285,8 +296,12 @@ void MujocoEnv::archive(Archive& ar) {
   std::copy(act.begin(), act.end(), d.act);
   d.time = time;
   mj_forward(&m, &d);
-  std::copy(warmstart.begin(), warmstart.end(), d.qacc_warmstart);  // after mj_forward's own
-  put_lagged_xpos(lagged);
+  // After mj_forward's own: the stored qpos (it normalised quaternions), the warm start and
+  // the lagged positions.
+  std::copy(qpos.begin(), qpos.end(), d.qpos);
+  std::copy(warmstart.begin(), warmstart.end(), d.qacc_warmstart);
+  lagged.insert(lagged.end(), xipos.begin(), xipos.end());
+  put_lagged_positions(lagged);
   rng_ = rng;
   t_ = t;
   started_ = started;

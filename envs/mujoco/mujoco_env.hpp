@@ -17,8 +17,9 @@
 //   substep, as in Gymnasium). dt = timestep x frame_skip. Truncated on step max_steps.
 //   A task that computes its reward before the physics (Reacher-v4, Pusher-v4) does it in
 //   before_step, which sees the state and derived quantities the step starts from. The body
-//   positions it reads there (MujocoTask::lagged_bodies) are the ones the last step left, which
-//   lag its qpos: mj_forward cannot give them back, so the state and the archive carry them.
+//   positions it reads there (MujocoTask::lagged_bodies and lagged_xipos) are the ones the last
+//   step left, which lag its qpos: mj_forward cannot give them back, so the state and the archive
+//   carry them.
 // - Options (mujoco_options.hpp, set before the first reset): action_repeat = N runs that step
 //   N times with the same action and reports one step: the rewards summed, the info's reward
 //   terms ("reward_*" and Humanoid's "forward_reward") summed and its other entries the last
@@ -38,11 +39,14 @@
 //   set_state refuses any other length and any value that is not finite, and calls mj_forward
 //   (which writes its own warm start) before it puts the given warm start back. qpos and qvel
 //   alone (nq + nv values) are also taken, as Gymnasium's set_state does after a reset: the warm
-//   start zeroed, then mj_forward's. A task with lagged bodies appends their xpos (3 each) to
-//   the state, put back after mj_forward like the warm start; a state without them (nq + nv or
-//   nq + 2 nv values) takes mj_forward's, as Gymnasium's set_state does.
+//   start zeroed, then mj_forward's, which also normalises a free joint's quaternion in qpos in
+//   place. A state with the warm start is replayed exactly: its qpos too is put back after
+//   mj_forward (the normalisation is not idempotent in the last bit). A task with lagged bodies
+//   appends their xpos (3 each), then with lagged_xipos every body's xipos (3 each), put back
+//   after mj_forward like the warm start; a state without them (nq + nv or nq + 2 nv values)
+//   takes mj_forward's, as Gymnasium's set_state does.
 // - archive: id, qpos, qvel, act, qacc_warmstart, time, the Rng, the step count and flags, and
-//   lagged_xpos for a task with lagged bodies.
+//   lagged_xpos / lagged_xipos for a task with lagged positions; restored as an exact state.
 #pragma once
 
 #include <array>
@@ -66,6 +70,8 @@ struct MujocoTask {
   int obs_size = 0;        // observation elements
   // Bodies whose xpos the reward reads before the physics (Reacher-v4's fingertip and target).
   std::vector<std::string> lagged_bodies = {};
+  // Every body's xipos too (Humanoid-v4's mass centre before the step).
+  bool lagged_xipos = false;
 };
 
 // One entry of a step's info, by Gymnasium's name ("reward_run", "x_velocity", ...).
@@ -122,9 +128,11 @@ class MujocoEnv : public Env {
  private:
   void check_obs_size(std::span<float> obs) const;
   void write_obs(std::span<float> obs);
-  // The lagged bodies' xpos (3 each), and putting them back into mjData.
-  std::vector<double> lagged_xpos() const;
-  void put_lagged_xpos(std::span<const double> xs);
+  // The lagged positions: the lagged bodies' xpos, then (lagged_xipos) every body's xipos, 3
+  // values each; and putting them back into mjData.
+  std::vector<double> lagged_positions() const;
+  void put_lagged_positions(std::span<const double> xs);
+  size_t lagged_xipos_size() const { return task_.lagged_xipos ? 3 * size_t(model_->nbody) : 0; }
   // One repeat: the task's step on the raw action, its observation into last_obs_.
   StepResult physics_step(std::span<const float> a);
 

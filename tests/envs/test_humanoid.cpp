@@ -362,22 +362,26 @@ TEST_CASE("Humanoid-v4 restores a snapshot and continues bit for bit") {
   }
 }
 
-TEST_CASE("Humanoid-v4's state carries the step's starting mass centre; a bad state is refused") {
+TEST_CASE("Humanoid-v4's state carries the bodies' lagged xipos; a bad state is refused") {
   Humanoid env;
   std::vector<float> obs(kObs);
   env.reset(5, obs);
   const std::vector<float> a(kNu, 0.2f);
   env.step(std::span<const float>(a), obs);
   const std::vector<double> s = env.state();
-  REQUIRE(s.size() == size_t(kNq + 2 * kNv + 2));
-  // The last two values are the mass centre the step ended with (info x_position, y_position).
-  CHECK(s[kNq + 2 * kNv] == info(env, "x_position"));
-  CHECK(s[kNq + 2 * kNv + 1] == info(env, "y_position"));
+  REQUIRE(s.size() == size_t(kNq + 2 * kNv + 3 * kNbody));
+  // The last 3 nb values are xipos as the step left them, whose mass centre the step ended on
+  // (info x_position, y_position) and the next one starts from.
+  const mjData& d = env.data();
+  CHECK(std::equal(s.begin() + kNq + 2 * kNv, s.end(), d.xipos));
+  const std::array<double, 2> center = mass_center_by_hand(env);
+  CHECK(center[0] == info(env, "x_position"));
+  CHECK(center[1] == info(env, "y_position"));
   // Wrong sizes and a value that is not finite are refused, naming the accepted sizes.
   CHECK_THROWS_WITH_AS(env.set_state(std::vector<double>(5, 0.0)),
-                       "Humanoid-v4: state has 5 values, expected 47 (qpos, qvel), 70 (qpos, "
-                       "qvel, qacc_warmstart) or 72 (qpos, qvel, qacc_warmstart, the mass "
-                       "centre's x and y)",
+                       "Humanoid-v4: state has 5 values, expected 47 (qpos, qvel) or 70 (qpos, "
+                       "qvel, qacc_warmstart) or 112 (qpos, qvel, qacc_warmstart, the lagged "
+                       "body positions)",
                        std::invalid_argument);
   std::vector<double> bad = s;
   bad.back() = std::nan("");

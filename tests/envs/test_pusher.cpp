@@ -295,7 +295,7 @@ TEST_CASE("a Pusher-v4 state holds the body positions the next reward reads") {
   CHECK_THROWS_WITH_AS(other.set_state(std::vector<double>(5, 0.0)),
                        "Pusher-v4: state has 5 values, expected 22 (qpos, qvel) or 33 (qpos, "
                        "qvel, qacc_warmstart) or 42 (qpos, qvel, qacc_warmstart, the lagged "
-                       "bodies' xpos)",
+                       "body positions)",
                        std::invalid_argument);
   std::vector<double> bad = s;
   bad[40] = kNaN;
