@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <string>
 
-
 namespace orthorl::envs {
 
 namespace {
