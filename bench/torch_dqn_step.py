@@ -18,16 +18,10 @@ prints torch / orthorl per variant.
 """
 import argparse
 import copy
-import json
-import os
-import statistics
 import sys
-import time
 
-# One thread for OpenMP and OpenBLAS, set before torch loads them.
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-CORETYPE_ASKED = os.environ.get("OPENBLAS_CORETYPE", "unset")
+# torch_common sets one OpenMP and OpenBLAS thread: it is imported before torch.
+from torch_common import CORETYPE_ASKED, benchmark_medians, blas_library, median_seconds, seconds
 import torch  # noqa: E402
 
 BATCH, OBS, HIDDEN, ACTIONS = 128, 4, 128, 2
@@ -83,43 +77,10 @@ def make_step(mode, k):
     return step
 
 
-def median_us(step, warmup, repeats, steps_per_repeat):
-    """Medians over repeats of the mean step time of steps_per_repeat steps: (cpu us, wall us)."""
-    for _ in range(warmup):
-        step()
-    cpu, wall = [], []
-    for _ in range(repeats):
-        c0, w0 = time.thread_time(), time.perf_counter()
-        for _ in range(steps_per_repeat):
-            step()
-        cpu.append((time.thread_time() - c0) / steps_per_repeat * 1e6)
-        wall.append((time.perf_counter() - w0) / steps_per_repeat * 1e6)
-    return statistics.median(cpu), statistics.median(wall)
-
-
-def blas_library():
-    """The libblas this process mapped (Debian's alternatives choose it)."""
-    torch.ones(64, 64) @ torch.ones(64, 64)
-    with open("/proc/self/maps") as f:
-        paths = {line.split()[-1] for line in f if "blas" in line.lower() and "/" in line}
-    return ", ".join(sorted(paths)) or "none found"
-
-
 def orthorl_medians(path):
-    """{variant name: median us} from bench_dqn_step's JSON."""
-    with open(path) as f:
-        data = json.load(f)
-    out = {}
-    for b in data["benchmarks"]:
-        aggregate = b.get("aggregate_name")
-        if aggregate not in (None, "median") or not b["name"].startswith("BM_DqnStep_"):
-            continue
-        if aggregate is None and b.get("repetitions", 1) > 1:
-            continue
-        name = b.get("run_name", b["name"]).removeprefix("BM_DqnStep_")
-        scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b["time_unit"]]
-        out[name] = b["cpu_time"] * scale
-    return out
+    """{variant name: median CPU us} from bench_dqn_step's JSON."""
+    return {name.removeprefix("BM_DqnStep_"): seconds(b, "cpu_time") * 1e6
+            for name, b in benchmark_medians(path).items() if name.startswith("BM_DqnStep_")}
 
 
 def main():
@@ -132,7 +93,7 @@ def main():
 
     torch.set_num_threads(1)
     ours = orthorl_medians(args.orthorl) if args.orthorl else {}
-    print(f"torch {torch.__version__}, {torch.get_num_threads()} thread, BLAS {blas_library()}, "
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} thread, BLAS {blas_library(torch)}, "
           f"OPENBLAS_CORETYPE {CORETYPE_ASKED}")
     print(f"median of {args.repeats} x {args.steps} steps after {args.warmup} warm-up steps")
     header = f"{'variant':<12} {'cpu us':>9} {'wall us':>9}"
@@ -141,7 +102,8 @@ def main():
     print(header)
     for mode, k in VARIANTS:
         name = f"{mode}/k:{k}"
-        cpu, wall = median_us(make_step(mode, k), args.warmup, args.repeats, args.steps)
+        cpu, wall = (t * 1e6 for t in median_seconds(make_step(mode, k), args.warmup,
+                                                     args.repeats, args.steps))
         line = f"{name:<12} {cpu:9.1f} {wall:9.1f}"
         if name in ours:
             line += f" {ours[name]:11.1f} {cpu / ours[name]:13.2f}x"

@@ -23,17 +23,12 @@ time, torch / orthorl, and both against the FLOP floor at that run's measured pe
 and the peak read from the same file).
 """
 import argparse
-import json
 import math
-import os
-import statistics
 import sys
 import time
 
-# One thread for OpenMP and OpenBLAS, set before torch loads them.
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-CORETYPE_ASKED = os.environ.get("OPENBLAS_CORETYPE", "unset")
+# torch_common sets one OpenMP and OpenBLAS thread: it is imported before torch.
+from torch_common import CORETYPE_ASKED, benchmark_medians, blas_library, median_seconds, seconds
 import torch  # noqa: E402
 
 WIDTH = 256  # D
@@ -135,50 +130,16 @@ def make_update(task, rows, k, mode):
     return update
 
 
-def median_ms(update, warmup, repeats, per_repeat):
-    """Medians over repeats of the mean update time of per_repeat updates: (cpu ms, wall ms)."""
-    for _ in range(warmup):
-        update()
-    cpu, wall = [], []
-    for _ in range(repeats):
-        c0, w0 = time.thread_time(), time.perf_counter()
-        for _ in range(per_repeat):
-            update()
-        cpu.append((time.thread_time() - c0) / per_repeat * 1e3)
-        wall.append((time.perf_counter() - w0) / per_repeat * 1e3)
-    return statistics.median(cpu), statistics.median(wall)
-
-
-def blas_library():
-    """The libblas this process mapped (Debian's alternatives choose it)."""
-    torch.ones(64, 64) @ torch.ones(64, 64)
-    with open("/proc/self/maps") as f:
-        paths = {line.split()[-1] for line in f if "blas" in line.lower() and "/" in line}
-    return ", ".join(sorted(paths)) or "none found"
-
-
 def orthorl_medians(path):
-    """From bench_ppo_update's JSON: ({variant: (cpu ms, GFLOP per update)}, peak GFLOP/s)."""
-    with open(path) as f:
-        data = json.load(f)
+    """From bench_ppo_update's JSON: ({variant: (CPU ms, GFLOP per update)}, peak GFLOP/s)."""
     out, peak = {}, None
-    for b in data["benchmarks"]:
-        aggregate = b.get("aggregate_name")
-        if aggregate not in (None, "median"):
-            continue
-        if aggregate is None and b.get("repetitions", 1) > 1:
-            continue
-        name = b.get("run_name", b["name"])
+    for name, b in benchmark_medians(path).items():
         if name.startswith("BM_FmaPeak_"):
             peak = b["GFLOP/s"]  # the counter is already in GFLOP/s
-            continue
-        if not name.startswith("BM_PpoUpdate_") or "/threads:1/" not in name:
-            continue
-        scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
-        # The counter is a rate over the real time: FLOPs per update = rate x real time.
-        gflop = b["GFLOP/s"] * b["real_time"] * scale * 1e-3
-        key = name.removeprefix("BM_PpoUpdate_").split("/threads:")[0]
-        out[key] = (b["cpu_time"] * scale, gflop)
+        elif name.startswith("BM_PpoUpdate_") and "/threads:1/" in name:
+            # The counter is a rate over the real time: GFLOP per update = rate x real time.
+            key = name.removeprefix("BM_PpoUpdate_").split("/threads:")[0]
+            out[key] = (seconds(b, "cpu_time") * 1e3, b["GFLOP/s"] * seconds(b, "real_time"))
     return out, peak
 
 
@@ -194,7 +155,7 @@ def main():
 
     torch.set_num_threads(1)
     ours, peak = orthorl_medians(args.orthorl) if args.orthorl else ({}, None)
-    print(f"torch {torch.__version__}, {torch.get_num_threads()} thread, BLAS {blas_library()}, "
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} thread, BLAS {blas_library(torch)}, "
           f"OPENBLAS_CORETYPE {CORETYPE_ASKED}")
     if peak:
         print(f"single-core fp32 peak of the orthorl run: {peak:.1f} GFLOP/s")
@@ -214,7 +175,8 @@ def main():
             t0 = time.perf_counter()
             update()
             per_repeat = max(1, int(0.5 / max(time.perf_counter() - t0, 1e-6)))
-        cpu, wall = median_ms(update, args.warmup, args.repeats, per_repeat)
+        cpu, wall = (t * 1e3 for t in median_seconds(update, args.warmup, args.repeats,
+                                                     per_repeat))
         line = f"{name:<28} {cpu:8.3f} {wall:8.3f}"
         if name in ours:
             ours_ms, gflop = ours[name]
