@@ -45,8 +45,8 @@ Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a, bool transpose_b) {
 }
 
 // y = x w + b, or relu(x w + b): one node, the bias and the clamp applied while the product is
-// still in registers. The backward masks dy where relu clamped (dy', kept in n.scratch) while it
-// sums db += columns of dy', then dx += dy' w^T, dw += x^T dy'. Tests compare it with matmul,
+// still in registers. The backward masks dy where relu clamped (dy', kept in n.scratch), sums
+// db += columns of dy', then dx += dy' w^T, dw += x^T dy'. Tests compare it with matmul,
 // add and relu composed.
 template <typename T>
 Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu) {
@@ -67,18 +67,19 @@ Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu) {
     const bool relu = n.i[0];
     const T* y = n.value.data();
     const T* g = n.grad.data();
-    T* db = t.requires_grad({n.in[2]}) ? t.grad({n.in[2]}).data() : nullptr;
-    // One pass: dy' = dy where y > 0 (relu) or dy itself, and db += column sums of dy'.
-    if (relu) n.scratch.resize(n.value.shape());
-    T* gm = n.scratch.data();
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c) {
-        const int64_t e = int64_t(r) * cols + c;
-        const T v = !relu || y[e] > T(0) ? g[e] : T(0);
-        if (relu) gm[e] = v;
-        if (db) db[c] += v;
-      }
-    if (relu) g = gm;
+    // dy' = dy where y > 0 (relu) or dy itself; then db += column sums of dy', row by row (a
+    // loop without branches, vectorised along the columns).
+    if (relu) {
+      n.scratch.resize(n.value.shape());
+      T* gm = n.scratch.data();
+      for (int64_t e = 0; e < n.value.numel(); ++e) gm[e] = y[e] > T(0) ? g[e] : T(0);
+      g = gm;
+    }
+    if (t.requires_grad({n.in[2]})) {
+      T* db = t.grad({n.in[2]}).data();
+      for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) db[c] += g[int64_t(r) * cols + c];
+    }
     const Eigen::Map<const MatrixRM<T>> gmat(g, rows, cols);
     if (t.requires_grad({n.in[0]}))
       gemm<T>(gmat, false, t.value({n.in[1]}).mat(), true, t.grad({n.in[0]}).mat(), true);

@@ -1,5 +1,6 @@
 #include "nn/optim.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tensor/archive.hpp"
@@ -7,9 +8,7 @@
 namespace orthorl::nn {
 
 template <typename T>
-double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm) {
-  ORTHORL_CHECK(max_norm > 0,
-                "clip_grad_norm: max_norm must be > 0, got " + std::to_string(max_norm));
+double grad_norm(const std::vector<ParamT<T>*>& params) {
   // Eight running sums, element i of a parameter into sum i mod 8, then the sums in order: a
   // fixed order that does not wait for each addition before the next (one sum would).
   constexpr int kLanes = 8;
@@ -24,8 +23,19 @@ double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm) {
   }
   double sq = 0;
   for (const double lane : lanes) sq += lane;
-  const double norm = std::sqrt(sq);
-  const double scale = max_norm / (norm + 1e-6);
+  return std::sqrt(sq);
+}
+
+double clip_scale(double norm, double max_norm) {
+  ORTHORL_CHECK(max_norm > 0,
+                "clip_grad_norm: max_norm must be > 0, got " + std::to_string(max_norm));
+  return std::min(1.0, max_norm / (norm + 1e-6));
+}
+
+template <typename T>
+double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm) {
+  const double norm = grad_norm(params);
+  const double scale = clip_scale(norm, max_norm);
   if (scale < 1.0)
     for (ParamT<T>* p : params)
       if (p->trainable) p->grad.array() *= T(scale);
@@ -49,7 +59,7 @@ AdamT<T>::AdamT(std::vector<ParamT<T>*> p, AdamConfig c) : cfg(c) {
 }
 
 template <typename T>
-void AdamT<T>::step() {
+void AdamT<T>::step(double grad_scale) {
   ++t;
   const double bc1 = 1.0 - std::pow(cfg.beta1, double(t));
   const double bc2 = 1.0 - std::pow(cfg.beta2, double(t));
@@ -65,27 +75,33 @@ void AdamT<T>::step() {
       rect =
           std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf / ((rho_inf - 4) * (rho_inf - 2) * rho_t));
   }
+  const T scale = T(grad_scale);
+  const T sqrt_bc2 = T(std::sqrt(bc2));
+  const T step_size = T(cfg.lr * (cfg.radam && adaptive ? rect : 1.0) / bc1);
+  // Strips of kStrip elements, each taken through every statement while it is in L1: one pass
+  // over the parameter-sized arrays instead of one per statement. Every statement is
+  // element-wise and a strip starts at a multiple of 8 elements of 64-byte aligned storage, so
+  // each element goes through the same vector or scalar arithmetic as in one whole-array pass.
+  constexpr int64_t kStrip = 1024;
   for (size_t i = 0; i < params.size(); ++i) {
-    auto g = params[i]->grad.array();
-    auto w = params[i]->value.array();
-    auto mi = m[i].array();
-    auto vi = v[i].array();
-    // Moments.
-    mi = b1 * mi + (T(1) - b1) * g;
-    vi = b2 * vi + (T(1) - b2) * g.square();
-    if (!cfg.radam) {
-      // theta -= (lr / bc1) m / (sqrt(v) / sqrt(bc2) + eps)
-      const T step_size = T(cfg.lr / bc1);
-      const T sqrt_bc2 = T(std::sqrt(bc2));
-      w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
-    } else if (adaptive) {
-      // theta -= lr r_t m_hat / (sqrt(v_hat) + eps)
-      const T step_size = T(cfg.lr * rect / bc1);
-      const T sqrt_bc2 = T(std::sqrt(bc2));
-      w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
-    } else {
-      // theta -= lr m_hat
-      w -= T(cfg.lr / bc1) * mi;
+    const int64_t n = params[i]->grad.numel();
+    for (int64_t s = 0; s < n; s += kStrip) {
+      const int64_t len = std::min(kStrip, n - s);
+      auto g = params[i]->grad.array().segment(s, len);
+      auto w = params[i]->value.array().segment(s, len);
+      auto mi = m[i].array().segment(s, len);
+      auto vi = v[i].array().segment(s, len);
+      if (grad_scale != 1.0) g *= scale;  // the global-norm clip, in place as clip_grad_norm's
+      // Moments.
+      mi = b1 * mi + (T(1) - b1) * g;
+      vi = b2 * vi + (T(1) - b2) * g.square();
+      if (adaptive)
+        // Adam: theta -= (lr / bc1) m / (sqrt(v) / sqrt(bc2) + eps);
+        // RAdam: theta -= lr r_t m_hat / (sqrt(v_hat) + eps), the same with lr r_t.
+        w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
+      else
+        // RAdam before rectification: theta -= lr m_hat
+        w -= step_size * mi;
     }
   }
 }
@@ -105,6 +121,8 @@ void AdamT<T>::archive(Archive& ar) {
   }
 }
 
+template double grad_norm<float>(const std::vector<ParamT<float>*>&);
+template double grad_norm<double>(const std::vector<ParamT<double>*>&);
 template double clip_grad_norm<float>(const std::vector<ParamT<float>*>&, double);
 template double clip_grad_norm<double>(const std::vector<ParamT<double>*>&, double);
 template struct SgdT<float>;

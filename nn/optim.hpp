@@ -26,8 +26,13 @@ void zero_grad(const std::vector<ParamT<T>*>& params) {
     if (p->trainable) p->zero_grad();
 }
 
-// Scales all trainable gradients by min(1, max_norm / (||g||_2 + 1e-6)) (PyTorch's
-// clip_grad_norm_); returns ||g||_2 before clipping. The norm is summed in a fixed order.
+// ||g||_2 over all trainable gradients, summed in a fixed order.
+template <typename T>
+double grad_norm(const std::vector<ParamT<T>*>& params);
+// The factor of a global-norm clip at max_norm (> 0): min(1, max_norm / (norm + 1e-6)).
+double clip_scale(double norm, double max_norm);
+// Scales all trainable gradients by clip_scale(grad_norm(params), max_norm) (PyTorch's
+// clip_grad_norm_); returns ||g||_2 before clipping.
 template <typename T>
 double clip_grad_norm(const std::vector<ParamT<T>*>& params, double max_norm);
 
@@ -72,7 +77,14 @@ struct AdamT {
   std::vector<TensorT<T>> m, v;  // one pair per trainable parameter, in params order
 
   AdamT(std::vector<ParamT<T>*> p, AdamConfig c);
-  void step();
+  // One update. With grad_scale != 1 each gradient is first multiplied by T(grad_scale) in
+  // place, in the same pass over memory as the update: step(clip_scale(grad_norm(params), c))
+  // is clip_grad_norm(params, c) then step(), to the bit, with one pass over the gradients less.
+  void step(double grad_scale = 1.0);
+  // clip_grad_norm(params, max_norm) then step(), fused so; max_norm 0 does not clip.
+  void step_clipped(double max_norm) {
+    step(max_norm > 0 ? clip_scale(grad_norm(params), max_norm) : 1.0);
+  }
   void set_lr(double lr) { cfg.lr = lr; }
   // The step count and the moments, as checkpoint fields (tensor/archive.hpp).
   void archive(Archive& ar);

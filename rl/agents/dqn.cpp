@@ -130,10 +130,9 @@ double DqnAgent::update(const ReplayBuffer::Batch& batch) {
   // Update.
   nn::zero_grad(online_params_);
   tape_.backward(loss);
-  if (a.max_grad_norm > 0) nn::clip_grad_norm(online_params_, a.max_grad_norm);
   if (a.lr_linear_decay)
     adam_.set_lr(a.lr * (1.0 - double(env_steps_) / double(c_.run.total_timesteps)));
-  adam_.step();
+  adam_.step_clipped(a.max_grad_norm);
   loss_sum_ += l;
   q_sum_ += tape_.value(qa).array().cast<double>().mean();
   ++updates_;

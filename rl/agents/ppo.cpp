@@ -319,8 +319,7 @@ double PpoAgent::update(const PpoBatch& batch) {
   // Update.
   nn::zero_grad(params_);
   tape_.backward(l.loss);
-  if (a.max_grad_norm > 0) nn::clip_grad_norm(params_, a.max_grad_norm);
-  adam_.step();
+  adam_.step_clipped(a.max_grad_norm);
   // Diagnostics: the loss parts, approximate KL and the clipped fraction.
   const Tensor& log_ratio = tape_.value(l.log_ratio);
   double kl = 0, clipped = 0;

@@ -160,9 +160,8 @@ double PqnAgent::update(std::span<const int> rows) {
   // Update, with this gradient step's learning rate.
   nn::zero_grad(params_);
   tape_.backward(loss);
-  if (a.max_grad_norm > 0) nn::clip_grad_norm(params_, a.max_grad_norm);
   radam_.set_lr(learning_rate());
-  radam_.step();
+  radam_.step_clipped(a.max_grad_norm);
   loss_sum_ += l;
   q_sum_ += tape_.value(qa).array().cast<double>().mean();
   ++updates_;
