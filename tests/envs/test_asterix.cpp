@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "minatar_reference.hpp"
+#include "sticky_actions.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -392,31 +393,9 @@ TEST_CASE("Asterix's sticky actions repeat the last executed action, also across
     return (env.game_state().player_x - 5) + 10 * (env.game_state().player_y - 5);
   };
   constexpr int kMove[5] = {0, -1, -10, +1, +10};  // minimal actions n, l, u, r, d
-  Rng actions(4, Rng::kStreamAgent);
-  int prev = 0, differing = 0, repeated = 0;
-  for (int t = 0; t < 4000; ++t) {
-    const int a = int(actions.integer(5));
-    const int e = executed(a);
-    REQUIRE((e == kMove[a] || e == prev));
-    if (kMove[a] != prev) {
-      ++differing;
-      repeated += e == prev;
-    }
-    prev = e;
-  }
-  CHECK(double(repeated) / differing == doctest::Approx(0.5).epsilon(0.1));
   // After executing down, reset, then ask for up: down is repeated, never a no-op.
-  int carried = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    while (executed(4) != +10) {
-    }
-    env.reset(std::nullopt, obs);
-    const int e = executed(2);
-    REQUIRE(e != 0);
-    carried += e == +10;
-  }
-  CHECK(carried > 60);
-  CHECK(carried < 140);
+  orthorl::test::check_sticky_statistics(kMove, executed, [&] { env.reset(std::nullopt, obs); },
+                                         4, 2);
 }
 
 TEST_CASE(

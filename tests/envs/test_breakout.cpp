@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include "minatar_reference.hpp"
+#include "sticky_actions.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -322,31 +323,9 @@ TEST_CASE("Breakout's sticky actions repeat the last executed action, also acros
     return env.game_state().paddle - 5;
   };
   constexpr int kMove[3] = {0, -1, +1};  // minimal actions n, l, r
-  Rng actions(4, Rng::kStreamAgent);
-  int prev = 0, differing = 0, repeated = 0;
-  for (int t = 0; t < 4000; ++t) {
-    const int a = int(actions.integer(3));
-    const int e = executed(a);
-    REQUIRE((e == kMove[a] || e == prev));
-    if (kMove[a] != prev) {
-      ++differing;
-      repeated += e == prev;
-    }
-    prev = e;
-  }
-  CHECK(double(repeated) / differing == doctest::Approx(0.5).epsilon(0.1));
   // After executing right, reset, then ask for left: right is repeated, never a no-op.
-  int carried = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    while (executed(2) != +1) {
-    }
-    env.reset(std::nullopt, obs);
-    const int e = executed(1);
-    REQUIRE(e != 0);
-    carried += e == +1;
-  }
-  CHECK(carried > 60);
-  CHECK(carried < 140);
+  orthorl::test::check_sticky_statistics(kMove, executed, [&] { env.reset(std::nullopt, obs); },
+                                         2, 1);
 }
 
 TEST_CASE(

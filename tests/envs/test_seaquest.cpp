@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "minatar_reference.hpp"
+#include "sticky_actions.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -549,30 +550,9 @@ TEST_CASE("Seaquest sticky actions repeat the last executed action, also across 
     if (s.sub_y == 5) return kDown;
     return kNoop;
   };
-  uint64_t seed = 31;
-  env.reset(seed, obs);
-  Rng replay(seed);
-  Rng actions(6, Rng::kStreamAgent);
-  int last = kNoop, repeats = 0;
-  for (int t = 0; t < 3000; ++t) {
-    // Every 500 steps a reset, alternately continuing the stream and re-seeding it.
-    if (t > 0 && t % 500 == 0) {
-      if (t % 1000 == 0) {
-        seed += 1;
-        env.reset(seed, obs);
-        replay = Rng(seed);
-      } else {
-        env.reset(std::nullopt, obs);
-      }
-    }
-    const int a = int(actions.integer(6));
-    const bool sticky = replay.uniform() < 0.3;
-    const int predicted = sticky ? last : a;
-    REQUIRE(executed(a) == predicted);
-    repeats += sticky && predicted != a;
-    last = predicted;
-  }
-  CHECK(repeats > 300);
+  constexpr int kFullOf[6] = {0, 1, 2, 3, 4, 5};  // the minimal set is the full six
+  orthorl::test::check_sticky_replay(0.3, kFullOf, 31, 6, kNoop, executed,
+                                     [&](std::optional<uint64_t> seed) { env.reset(seed, obs); });
 }
 
 TEST_CASE(

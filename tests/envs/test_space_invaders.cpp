@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "minatar_reference.hpp"
+#include "sticky_actions.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -417,30 +418,8 @@ TEST_CASE("SpaceInvaders sticky actions repeat the last executed action, also ac
     if (s.friendly_bullets[8][5]) return kFire;
     return s.pos == 4 ? kLeft : s.pos == 6 ? kRight : kNoop;
   };
-  uint64_t seed = 21;
-  env.reset(seed, obs);
-  Rng replay(seed);
-  Rng actions(5, Rng::kStreamAgent);
-  int last = kNoop, repeats = 0;
-  for (int t = 0; t < 3000; ++t) {
-    // Every 500 steps a reset, alternately continuing the stream and re-seeding it.
-    if (t > 0 && t % 500 == 0) {
-      if (t % 1000 == 0) {
-        seed += 1;
-        env.reset(seed, obs);
-        replay = Rng(seed);
-      } else {
-        env.reset(std::nullopt, obs);
-      }
-    }
-    const int a = int(actions.integer(4));
-    const bool sticky = replay.uniform() < 0.3;
-    const int predicted = sticky ? last : kFullOf[a];
-    REQUIRE(executed(a) == predicted);
-    repeats += sticky && predicted != kFullOf[a];
-    last = predicted;
-  }
-  CHECK(repeats > 300);
+  orthorl::test::check_sticky_replay(0.3, kFullOf, 21, 5, kNoop, executed,
+                                     [&](std::optional<uint64_t> seed) { env.reset(seed, obs); });
   // With probability 1 the first executed action, no-op, is repeated for ever.
   o.sticky_action_prob = 1;
   SpaceInvaders stuck{o};
