@@ -394,8 +394,8 @@ TEST_CASE("Asterix's sticky actions repeat the last executed action, also across
   };
   constexpr int kMove[5] = {0, -1, -10, +1, +10};  // minimal actions n, l, u, r, d
   // After executing down, reset, then ask for up: down is repeated, never a no-op.
-  orthorl::test::check_sticky_statistics(kMove, executed, [&] { env.reset(std::nullopt, obs); },
-                                         4, 2);
+  orthorl::test::check_sticky_statistics(
+      kMove, executed, [&] { env.reset(std::nullopt, obs); }, 4, 2);
 }
 
 TEST_CASE(

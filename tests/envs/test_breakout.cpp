@@ -324,8 +324,8 @@ TEST_CASE("Breakout's sticky actions repeat the last executed action, also acros
   };
   constexpr int kMove[3] = {0, -1, +1};  // minimal actions n, l, r
   // After executing right, reset, then ask for left: right is repeated, never a no-op.
-  orthorl::test::check_sticky_statistics(kMove, executed, [&] { env.reset(std::nullopt, obs); },
-                                         2, 1);
+  orthorl::test::check_sticky_statistics(
+      kMove, executed, [&] { env.reset(std::nullopt, obs); }, 2, 1);
 }
 
 TEST_CASE(

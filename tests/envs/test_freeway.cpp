@@ -315,8 +315,8 @@ TEST_CASE("Freeway's sticky actions repeat the last executed action, also across
   };
   constexpr int kMove[3] = {0, -1, +1};  // minimal actions n, u, d
   // After executing down, reset, then ask for up: down is repeated, never a no-op.
-  orthorl::test::check_sticky_statistics(kMove, executed, [&] { env.reset(std::nullopt, obs); },
-                                         2, 1);
+  orthorl::test::check_sticky_statistics(
+      kMove, executed, [&] { env.reset(std::nullopt, obs); }, 2, 1);
 }
 
 TEST_CASE(

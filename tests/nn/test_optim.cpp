@@ -142,10 +142,9 @@ TEST_CASE("step_clipped is clip_grad_norm then one whole-array update, to the bi
         const double rho_inf = 2 / (1 - c.beta2) - 1;
         const double rho_t = rho_inf - 2 * t * std::pow(c.beta2, t) / bc2;
         const bool adaptive = !radam || rho_t >= c.radam_threshold;
-        const double rect =
-            radam && adaptive
-                ? std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf / ((rho_inf - 4) * (rho_inf - 2) * rho_t))
-                : 1.0;
+        const double rect = radam && adaptive ? std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf /
+                                                          ((rho_inf - 4) * (rho_inf - 2) * rho_t))
+                                              : 1.0;
         const float b1 = float(c.beta1), b2 = float(c.beta2), eps = float(c.eps);
         const float step = float(c.lr * rect / bc1), sqrt_bc2 = float(std::sqrt(bc2));
         for (size_t i = 0; i < ps.size(); ++i) {
