@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # orthorl set-up: install Debian packages that are missing, configure and build (Release),
 # then run one job.
-#   ./setup.sh demo    the main job (projection benchmark summary; later the Classic Control demo)
+#   ./setup.sh demo    the main job (orthorl demo: the CartPole DQN k sweep and its report)
 #   ./setup.sh test    the whole test suite (CTest)
 #   ./setup.sh build   only install and build
 # Re-running is fast: packages are checked with dpkg first and the build is incremental.
