@@ -4,6 +4,7 @@
 // implementation's.
 #include <doctest/doctest.h>
 
+#include "minatar_play.hpp"
 #include "minatar_reference.hpp"
 #include "sticky_actions.hpp"
 
@@ -338,46 +339,19 @@ TEST_CASE("Asterix offers the minimal set n, l, u, r, d and the full six-action 
 }
 
 TEST_CASE("Asterix passes the env checker with the full action set") {
-  // (The registry's test runs the checker on the default, minimal set.)
-  MinAtarOptions o;
-  o.minimal_action_set = false;
-  Asterix env{o};
-  for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env))
-    CHECK_MESSAGE(r.ok, r.name << ": " << r.detail);
+  orthorl::test::check_full_action_set<Asterix>();
 }
 
 TEST_CASE("Asterix observations stay inside the space over thousands of random steps") {
   for (bool minimal : {true, false}) {
-    MinAtarOptions o;
-    o.minimal_action_set = minimal;
-    Asterix env{o};
-    Obs obs(400);
-    Rng actions(3, Rng::kStreamAgent);
-    env.reset(5, obs);
-    int episodes = 0;
-    for (int t = 0; t < 20000; ++t) {
-      const auto r = env.step(int(actions.integer(uint64_t(env.action_space().n))), obs);
-      REQUIRE(env.observation_space().contains(obs));
-      bool binary = true;
-      for (float v : obs) binary = binary && (v == 0.0f || v == 1.0f);
-      REQUIRE(binary);
-      REQUIRE(count(obs, kPlayer) == 1);
-      REQUIRE(count(obs, kEnemy) + count(obs, kGold) == alive(env.game_state()));
-      REQUIRE((r.reward == 0 || r.reward == 1));
-      REQUIRE_FALSE(r.truncated);
-      if (r.done()) {
-        ++episodes;
-        CHECK_THROWS_AS(env.step(0, obs), std::logic_error);
-        env.reset(std::nullopt, obs);
-      }
-    }
-    CHECK(episodes > 100);
-    CHECK_THROWS_AS(env.step(-1, obs), std::invalid_argument);
-    CHECK_THROWS_AS(env.step(env.action_space().n, obs), std::invalid_argument);
+    const auto play = orthorl::test::random_play<Asterix>(
+        minimal, 20000, [](const Asterix& env, const Obs& obs, const orthorl::envs::StepResult& r) {
+          REQUIRE(count(obs, kPlayer) == 1);
+          REQUIRE(count(obs, kEnemy) + count(obs, kGold) == alive(env.game_state()));
+          REQUIRE(r.reward <= 1);
+        });
+    CHECK(play.episodes > 100);
   }
-  Asterix fresh{MinAtarOptions{}};
-  Obs obs(400);
-  CHECK_THROWS_AS(fresh.step(0, obs), std::logic_error);
 }
 
 TEST_CASE("Asterix's sticky actions repeat the last executed action, also across reset") {

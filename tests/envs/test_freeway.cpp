@@ -3,6 +3,7 @@
 // uniform-random policy's statistics (fixed 2501-step episodes) against the reference's.
 #include <doctest/doctest.h>
 
+#include "minatar_play.hpp"
 #include "minatar_reference.hpp"
 #include "sticky_actions.hpp"
 
@@ -260,45 +261,23 @@ TEST_CASE("Freeway offers the minimal set n, u, d and the full six-action set") 
 }
 
 TEST_CASE("Freeway passes the env checker with the full action set") {
-  // (The registry's test runs the checker on the default, minimal set.)
-  MinAtarOptions o;
-  o.minimal_action_set = false;
-  Freeway env{o};
-  for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env))
-    CHECK_MESSAGE(r.ok, r.name << ": " << r.detail);
+  orthorl::test::check_full_action_set<Freeway>();
 }
 
 TEST_CASE("Freeway observations stay inside the space over thousands of random steps") {
   for (bool minimal : {true, false}) {
-    MinAtarOptions o;
-    o.minimal_action_set = minimal;
-    Freeway env{o};
-    Obs obs(700);
-    Rng actions(3, Rng::kStreamAgent);
-    env.reset(5, obs);
-    double crossings = 0;
-    for (int t = 0; t < 2 * 2501; ++t) {
-      const auto r = env.step(int(actions.integer(uint64_t(env.action_space().n))), obs);
-      REQUIRE(env.observation_space().contains(obs));
-      bool binary = true;
-      for (float v : obs) binary = binary && (v == 0.0f || v == 1.0f);
-      REQUIRE(binary);
-      REQUIRE(count(obs, kChicken) == 1);
-      REQUIRE(count(obs, kCar) == 8);
-      int trails = 0;
-      for (int c = 2; c < 7; ++c) trails += count(obs, c);
-      REQUIRE(trails == 8);
-      REQUIRE((r.reward == 0 || r.reward == 1));
-      crossings += r.reward;
-      if (r.done()) env.reset(std::nullopt, obs);
-    }
-    CHECK(crossings < 10);
-    CHECK_THROWS_AS(env.step(-1, obs), std::invalid_argument);
-    CHECK_THROWS_AS(env.step(env.action_space().n, obs), std::invalid_argument);
+    const auto play = orthorl::test::random_play<Freeway>(
+        minimal, 2 * 2501, [](const Freeway&, const Obs& obs, const orthorl::envs::StepResult& r) {
+          REQUIRE(count(obs, kChicken) == 1);
+          REQUIRE(count(obs, kCar) == 8);
+          int trails = 0;
+          for (int c = 2; c < 7; ++c) trails += count(obs, c);
+          REQUIRE(trails == 8);
+          REQUIRE(r.reward <= 1);
+        });
+    CHECK(play.episodes == 2);
+    CHECK(play.reward < 10);
   }
-  Freeway fresh{MinAtarOptions{}};
-  Obs obs(700);
-  CHECK_THROWS_AS(fresh.step(0, obs), std::logic_error);
 }
 
 TEST_CASE("Freeway's sticky actions repeat the last executed action, also across reset") {

@@ -4,6 +4,7 @@
 // policy's statistics against the reference implementation's.
 #include <doctest/doctest.h>
 
+#include "minatar_play.hpp"
 #include "minatar_reference.hpp"
 #include "sticky_actions.hpp"
 
@@ -45,11 +46,6 @@ std::string gauge(const Obs& obs, int c) {
   std::string g;
   for (int x = 0; x < 10; ++x) g += at(obs, 9, x, c) > 0.5f ? '1' : '0';
   return g;
-}
-
-// Every entry 0 or 1.
-bool binary(const Obs& obs) {
-  return std::all_of(obs.begin(), obs.end(), [](float v) { return v == 0.0f || v == 1.0f; });
 }
 
 // No sticky actions and the full action set, so that an action is executed as given.
@@ -485,51 +481,27 @@ TEST_CASE("Seaquest's minimal action set is the full six-action set") {
 }
 
 TEST_CASE("Seaquest passes the env checker with the full action set, over 1000-step trajectories") {
-  // (The registry's test runs the checker on the default, minimal set.)
   // Its seed checks compare 1000-step trajectories.
   orthorl::envs::CheckOptions opt;
   opt.trajectory_steps = 1000;
-  MinAtarOptions o;
-  o.minimal_action_set = false;
-  Seaquest env{o};
-  for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env, opt))
-    CHECK_MESSAGE(r.ok, r.name << ": " << r.detail);
+  orthorl::test::check_full_action_set<Seaquest>(opt);
 }
 
 TEST_CASE("Seaquest observations stay inside the space over thousands of random steps") {
-  Seaquest env{MinAtarOptions{}};
-  Obs obs(1000);
-  Rng actions(3, Rng::kStreamAgent);
-  env.reset(5, obs);
-  int episodes = 0;
-  double total = 0;
-  for (int t = 0; t < 30000; ++t) {
-    const auto r = env.step(int(actions.integer(6)), obs);
-    REQUIRE(env.observation_space().contains(obs));
-    REQUIRE(binary(obs));
-    const SeaquestState& s = env.game_state();
-    REQUIRE(count(obs, kFront) == 1);
-    REQUIRE(count(obs, kBack) == 1);
-    REQUIRE(at(obs, s.sub_y, s.sub_x, kFront) == 1);
-    // The gauges are a prefix (oxygen) and a suffix ending at column 8 (divers) of row 9.
-    const std::string o = gauge(obs, kOxygen);
-    REQUIRE(o.find("01") == std::string::npos);
-    REQUIRE(at(obs, 9, 9, kDiverGauge) == 0);
-    REQUIRE(r.reward >= 0);
-    REQUIRE(r.reward == double(int(r.reward)));
-    REQUIRE_FALSE(r.truncated);
-    total += r.reward;
-    if (r.done()) {
-      ++episodes;
-      CHECK_THROWS_AS(env.step(0, obs), std::logic_error);
-      env.reset(std::nullopt, obs);
-    }
-  }
-  CHECK(episodes > 100);
-  CHECK(total > 0);
-  Seaquest fresh{MinAtarOptions{}};
-  CHECK_THROWS_AS(fresh.step(0, obs), std::logic_error);
-  CHECK_THROWS_AS(env.step(6, obs), std::invalid_argument);
+  // Its minimal action set is the full one.
+  const auto play = orthorl::test::random_play<Seaquest>(
+      true, 30000, [](const Seaquest& env, const Obs& obs, const orthorl::envs::StepResult&) {
+        const SeaquestState& s = env.game_state();
+        REQUIRE(count(obs, kFront) == 1);
+        REQUIRE(count(obs, kBack) == 1);
+        REQUIRE(at(obs, s.sub_y, s.sub_x, kFront) == 1);
+        // The gauges are a prefix (oxygen) and a suffix ending at column 8 (divers) of row 9.
+        const std::string o = gauge(obs, kOxygen);
+        REQUIRE(o.find("01") == std::string::npos);
+        REQUIRE(at(obs, 9, 9, kDiverGauge) == 0);
+      });
+  CHECK(play.episodes > 100);
+  CHECK(play.reward > 0);
 }
 
 TEST_CASE("Seaquest sticky actions repeat the last executed action, also across reset") {

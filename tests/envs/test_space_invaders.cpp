@@ -4,6 +4,7 @@
 // statistics against the reference implementation's.
 #include <doctest/doctest.h>
 
+#include "minatar_play.hpp"
 #include "minatar_reference.hpp"
 #include "sticky_actions.hpp"
 
@@ -43,11 +44,6 @@ int count(const SpaceInvadersState::Map& m) {
   for (const auto& row : m)
     for (bool b : row) n += b;
   return n;
-}
-
-// Every entry 0 or 1.
-bool binary(const Obs& obs) {
-  return std::all_of(obs.begin(), obs.end(), [](float v) { return v == 0.0f || v == 1.0f; });
 }
 
 // No sticky actions and the full action set, so that an action is executed as given.
@@ -355,52 +351,26 @@ TEST_CASE("SpaceInvaders offers the minimal set n, l, r, f and the full six-acti
 
 TEST_CASE(
     "SpaceInvaders passes the env checker with the full action set, over 1000-step trajectories") {
-  // (The registry's test runs the checker on the default, minimal set.)
   // Its seed checks compare 1000-step trajectories.
   orthorl::envs::CheckOptions opt;
   opt.trajectory_steps = 1000;
-  MinAtarOptions o;
-  o.minimal_action_set = false;
-  SpaceInvaders env{o};
-  for (const orthorl::envs::CheckResult& r : orthorl::envs::check_env(env, opt))
-    CHECK_MESSAGE(r.ok, r.name << ": " << r.detail);
+  orthorl::test::check_full_action_set<SpaceInvaders>(opt);
 }
 
 TEST_CASE("SpaceInvaders observations stay inside the space over thousands of random steps") {
   for (bool minimal : {true, false}) {
-    MinAtarOptions o;
-    o.minimal_action_set = minimal;
-    SpaceInvaders env{o};
-    Obs obs(600);
-    Rng actions(3, Rng::kStreamAgent);
-    env.reset(5, obs);
-    int episodes = 0;
-    double total = 0;
-    for (int t = 0; t < 20000; ++t) {
-      const auto r = env.step(int(actions.integer(uint64_t(env.action_space().n))), obs);
-      REQUIRE(env.observation_space().contains(obs));
-      REQUIRE(binary(obs));
-      REQUIRE(count(obs, kCannon) == 1);
-      REQUIRE(at(obs, 9, env.game_state().pos, kCannon) == 1);
-      REQUIRE(count(obs, kAlien) >= 1);
-      REQUIRE(count(obs, kAlienLeft) + count(obs, kAlienRight) == count(obs, kAlien));
-      REQUIRE((count(obs, kAlienLeft) == 0 || count(obs, kAlienRight) == 0));
-      REQUIRE(r.reward >= 0);
-      REQUIRE(r.reward == double(int(r.reward)));
-      REQUIRE_FALSE(r.truncated);
-      total += r.reward;
-      if (r.done()) {
-        ++episodes;
-        CHECK_THROWS_AS(env.step(0, obs), std::logic_error);
-        env.reset(std::nullopt, obs);
-      }
-    }
-    CHECK(episodes > 20);
-    CHECK(total > 0);
+    const auto play = orthorl::test::random_play<SpaceInvaders>(
+        minimal, 20000,
+        [](const SpaceInvaders& env, const Obs& obs, const orthorl::envs::StepResult&) {
+          REQUIRE(count(obs, kCannon) == 1);
+          REQUIRE(at(obs, 9, env.game_state().pos, kCannon) == 1);
+          REQUIRE(count(obs, kAlien) >= 1);
+          REQUIRE(count(obs, kAlienLeft) + count(obs, kAlienRight) == count(obs, kAlien));
+          REQUIRE((count(obs, kAlienLeft) == 0 || count(obs, kAlienRight) == 0));
+        });
+    CHECK(play.episodes > 20);
+    CHECK(play.reward > 0);
   }
-  SpaceInvaders fresh{MinAtarOptions{}};
-  Obs obs(600);
-  CHECK_THROWS_AS(fresh.step(0, obs), std::logic_error);
 }
 
 TEST_CASE("SpaceInvaders sticky actions repeat the last executed action, also across reset") {
