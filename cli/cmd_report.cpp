@@ -1,5 +1,6 @@
 // orthorl report: the table, k_min per env and the plots of a sweep directory.
-// The work lives in rl/experiments/report.cpp; this file parses, prints and runs tools/plot_report.py.
+// The work lives in rl/experiments/report.cpp; this file parses, prints and runs
+// tools/plot_report.py.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -16,6 +17,7 @@ namespace {
 struct ReportArgs {
   std::vector<std::string> sweeps;
   std::string out;
+  std::string variants;
   int resamples = rl::kDefaultResamples;
   int curve_resamples = rl::kDefaultCurveResamples;
   bool no_plots = false;
@@ -23,9 +25,11 @@ struct ReportArgs {
 
 // The report of one or more sweeps into out, with every option: the command's callback and
 // report_sweep.
-void run_report(const std::vector<std::string>& sweeps, const std::string& out, int resamples,
-                int curve_resamples, bool plots) {
+void run_report(const std::vector<std::string>& sweeps, const std::string& out,
+                const std::vector<std::string>& variants, int resamples, int curve_resamples,
+                bool plots) {
   rl::ReportOptions options;
+  options.variants = variants;
   options.bootstrap.resamples = resamples;
   options.curve_resamples = curve_resamples;
   const rl::Report report = rl::write_report(sweeps, out, options);
@@ -38,7 +42,7 @@ void run_report(const std::vector<std::string>& sweeps, const std::string& out, 
 }  // namespace
 
 void report_sweep(const std::string& sweep, int resamples, bool plots) {
-  run_report({sweep}, sweep, resamples, rl::kDefaultCurveResamples, plots);
+  run_report({sweep}, sweep, {}, resamples, rl::kDefaultCurveResamples, plots);
 }
 
 void add_report_command(CLI::App& app) {
@@ -51,6 +55,9 @@ void add_report_command(CLI::App& app) {
       ->required();
   sub->add_option("--out", a->out,
                   "Where the report goes (default: the sweep directory; needed with several)");
+  sub->add_option("--variants", a->variants,
+                  "Comma list of the variants to report, as their directories are named (none, "
+                  "fixed-k2, trainable-k32, ...; default: all)");
   sub->add_option("--resamples", a->resamples, "Bootstrap resamples per table interval")
       ->capture_default_str();
   sub->add_option("--curve-resamples", a->curve_resamples,
@@ -62,7 +69,8 @@ void add_report_command(CLI::App& app) {
       throw InputError("report: " + std::to_string(a->sweeps.size()) +
                        " sweep directories pool into one report: give --out DIR for it");
     const std::string out = a->out.empty() ? a->sweeps[0] : a->out;
-    run_report(a->sweeps, out, a->resamples, a->curve_resamples, !a->no_plots);
+    run_report(a->sweeps, out, split_commas(a->variants), a->resamples, a->curve_resamples,
+               !a->no_plots);
   });
 }
 

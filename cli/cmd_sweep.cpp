@@ -11,15 +11,15 @@
 
 namespace orthorl::cli {
 
-namespace {
-
-std::vector<std::string> split(const std::string& s) {
+std::vector<std::string> split_commas(const std::string& list) {
   std::vector<std::string> out;
-  std::stringstream ss(s);
+  std::stringstream ss(list);
   for (std::string item; std::getline(ss, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
 }
+
+namespace {
 
 std::string self_exe() {
   char buf[PATH_MAX];
@@ -63,9 +63,9 @@ void add_sweep_command(CLI::App& app) {
   sub->add_flag("--emit-slurm", a->emit_slurm,
                 "Write sweep.sbatch (a Slurm job array) and tasks.txt instead of running");
   sub->callback([a] {
-    a->spec.presets = split(a->presets);
-    a->spec.ks = split(a->ks);
-    a->spec.projections = split(a->projections);
+    a->spec.presets = split_commas(a->presets);
+    a->spec.ks = split_commas(a->ks);
+    a->spec.projections = split_commas(a->projections);
     for (const std::string& g : a->grid) a->spec.grid.push_back(rl::parse_grid_axis(g));
     const std::string exe = self_exe();
     if (a->emit_slurm) {
@@ -73,13 +73,12 @@ void add_sweep_command(CLI::App& app) {
       std::printf("wrote %s (submit with: sbatch %s)\n", script.c_str(), script.c_str());
       return;
     }
-    const rl::SweepReport r =
-        rl::run_sweep(a->spec, a->jobs, exe, rl::progress_mode(a->quiet));
-    std::printf("sweep %s: %d runs, %d already finished, %d finished now, %zu running elsewhere, "
-                "%zu failed%s\n",
-                a->spec.out.c_str(), r.total, r.skipped, r.finished, r.elsewhere.size(),
-                r.failed.size(),
-                r.interrupted ? " (interrupted: rerun the same command to finish)" : "");
+    const rl::SweepReport r = rl::run_sweep(a->spec, a->jobs, exe, rl::progress_mode(a->quiet));
+    std::printf(
+        "sweep %s: %d runs, %d already finished, %d finished now, %zu running elsewhere, "
+        "%zu failed%s\n",
+        a->spec.out.c_str(), r.total, r.skipped, r.finished, r.elsewhere.size(), r.failed.size(),
+        r.interrupted ? " (interrupted: rerun the same command to finish)" : "");
     for (const auto& d : r.elsewhere)
       std::printf("  running elsewhere (its lock is held): %s\n", d.c_str());
     for (const auto& f : r.failed) {
@@ -91,7 +90,8 @@ void add_sweep_command(CLI::App& app) {
       }
       // Its last five lines.
       size_t pos = log.size();
-      for (int n = 0; n < 6 && pos != std::string::npos && pos > 0; ++n) pos = log.rfind('\n', pos - 1);
+      for (int n = 0; n < 6 && pos != std::string::npos && pos > 0; ++n)
+        pos = log.rfind('\n', pos - 1);
       std::printf("%s\n", log.empty() ? "    (empty: the process died before writing anything)"
                                       : log.substr(pos == std::string::npos ? 0 : pos + 1).c_str());
     }

@@ -7,12 +7,13 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string_view>
 #include <tuple>
 
 #include "rl/core/run_layout.hpp"
-#include "tensor/error.hpp"
 #include "tensor/atomic_file.hpp"
+#include "tensor/error.hpp"
 
 namespace orthorl::rl {
 
@@ -97,8 +98,8 @@ double parse_cell(std::string_view cell, const std::string& path, int line) {
   double v = 0;
   const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
   ORTHORL_CHECK_INPUT(ec == std::errc() && p == cell.data() + cell.size(),
-                "report: " + path + " line " + std::to_string(line) + ": '" + std::string(cell) +
-                    "' is not a number");
+                      "report: " + path + " line " + std::to_string(line) + ": '" +
+                          std::string(cell) + "' is not a number");
   return v;
 }
 
@@ -123,7 +124,7 @@ void read_metrics(const std::string& path, RunData& run) {
   auto column = [&](std::string_view name) {
     const auto it = std::find(header.begin(), header.end(), name);
     ORTHORL_CHECK_INPUT(it != header.end(),
-                  "report: " + path + " has no column '" + std::string(name) + "'");
+                        "report: " + path + " has no column '" + std::string(name) + "'");
     return size_t(it - header.begin());
   };
   const size_t steps = column("env_steps"), ret = column("eval_return_mean"),
@@ -133,13 +134,14 @@ void read_metrics(const std::string& path, RunData& run) {
     const auto it = std::find(header.begin(), header.end(), name);
     return it == header.end() ? std::optional<size_t>() : size_t(it - header.begin());
   };
-  const std::optional<size_t> z_norm = optional_column("z_norm"), h_norm = optional_column("h_norm");
+  const std::optional<size_t> z_norm = optional_column("z_norm"),
+                              h_norm = optional_column("h_norm");
   for (size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string_view> cells = split(lines[i], ',');
     ORTHORL_CHECK_INPUT(cells.size() == header.size(),
-                  "report: " + path + " line " + std::to_string(i + 1) + " has " +
-                      std::to_string(cells.size()) + " fields; expected " +
-                      std::to_string(header.size()));
+                        "report: " + path + " line " + std::to_string(i + 1) + " has " +
+                            std::to_string(cells.size()) + " fields; expected " +
+                            std::to_string(header.size()));
     run.env_steps.push_back(parse_cell(cells[steps], path, int(i + 1)));
     run.eval_return.push_back(parse_cell(cells[ret], path, int(i + 1)));
     run.rank.push_back(parse_cell(cells[rank], path, int(i + 1)));
@@ -165,8 +167,8 @@ std::optional<RunData> read_run(const std::string& dir, const std::string& env,
   // variant without the sweep's setting).
   for (const auto& [key, expected] : {std::pair{"env", env}, std::pair{"variant", variant}})
     ORTHORL_CHECK_INPUT(!s.contains(key) || s[key] == expected,
-                  "report: " + path + " says " + key + " = " + s[key].dump() + " but lies in " +
-                      "the directory of " + expected);
+                        "report: " + path + " says " + key + " = " + s[key].dump() +
+                            " but lies in " + "the directory of " + expected);
   const json& f = s.contains("final_eval_return") ? s["final_eval_return"] : json();
   ORTHORL_CHECK_INPUT(
       f.is_number() && std::isfinite(f.get<double>()),
@@ -188,19 +190,27 @@ std::vector<fs::path> sorted_subdirs(const fs::path& dir) {
   return out;
 }
 
-// The finished runs of one sweep directory, added to groups; a run whose (env, variant, seed)
-// an earlier directory already gave is refused, naming both (`from` holds where each came from).
-void scan_sweep(const std::string& sweep, Report& report, std::map<GroupKey, Group>& groups,
-                std::map<std::string, std::string>& from) {
-  ORTHORL_CHECK_INPUT(fs::is_directory(sweep),
-                "report: sweep directory '" + sweep + "' does not exist or is not a directory");
-  int run_dirs = 0, finished = 0;
+// The finished runs of one sweep directory, added to groups, of the variants asked for (all if
+// none are) and adding each variant seen to `seen`; a run whose (env, variant, seed) an earlier
+// directory already gave is refused, naming both (`from` holds where each came from).
+void scan_sweep(const std::string& sweep, const std::vector<std::string>& variants, Report& report,
+                std::map<GroupKey, Group>& groups, std::map<std::string, std::string>& from,
+                std::set<std::string>& seen) {
+  ORTHORL_CHECK_INPUT(fs::is_directory(sweep), "report: sweep directory '" + sweep +
+                                                   "' does not exist or is not a directory");
+  int run_dirs = 0, finished = 0, skipped = 0;  // skipped: variant directories not asked for
   for (const fs::path& env_dir : sorted_subdirs(sweep)) {
     const std::string env = env_dir.filename().string();
     for (const fs::path& variant_dir : sorted_subdirs(env_dir)) {
       const std::string variant = variant_dir.filename().string();
       const auto parsed = parse_variant(variant);
       if (!parsed) continue;
+      seen.insert(variant);
+      if (!variants.empty() &&
+          std::find(variants.begin(), variants.end(), variant) == variants.end()) {
+        ++skipped;
+        continue;
+      }
       Group g{env, variant, *parsed, {}};
       std::vector<std::pair<int, fs::path>> seeds;
       for (const fs::path& seed_dir : sorted_subdirs(variant_dir))
@@ -234,13 +244,13 @@ void scan_sweep(const std::string& sweep, Report& report, std::map<GroupKey, Gro
     }
   }
   report.finished_runs += finished;
-  ORTHORL_CHECK_INPUT(run_dirs > 0,
-                "report: sweep directory '" + sweep +
-                    "' holds no run directories "
-                    "(<env>/<variant>/seed<s>/); expected the output of `orthorl sweep`");
-  ORTHORL_CHECK_INPUT(finished > 0,
-                "report: none of the " + std::to_string(run_dirs) + " runs in '" + sweep +
-                    "' has finished (no summary.json with status \"finished\")");
+  ORTHORL_CHECK_INPUT(run_dirs + skipped > 0,
+                      "report: sweep directory '" + sweep +
+                          "' holds no run directories "
+                          "(<env>/<variant>/seed<s>/); expected the output of `orthorl sweep`");
+  ORTHORL_CHECK_INPUT(finished > 0 || run_dirs == 0,
+                      "report: none of the " + std::to_string(run_dirs) + " runs in '" + sweep +
+                          "' has finished (no summary.json with status \"finished\")");
 }
 
 // IQM and interval over seeds at every evaluation point of one metrics column; NaN where a seed
@@ -272,11 +282,12 @@ std::vector<Interval> curve(const Group& g, std::vector<double> RunData::*column
 void check_shared_steps(const Group& g) {
   for (const RunData& r : g.runs)
     ORTHORL_CHECK_INPUT(r.env_steps == g.runs[0].env_steps,
-                  "report: runs of " + g.env + "/" + g.variant + " disagree on env_steps (seed" +
-                      std::to_string(g.runs[0].seed) + " has " +
-                      std::to_string(g.runs[0].env_steps.size()) + " evaluations, seed" +
-                      std::to_string(r.seed) + " has " + std::to_string(r.env_steps.size()) +
-                      " or other steps); refusing to mix runs of different configs");
+                        "report: runs of " + g.env + "/" + g.variant +
+                            " disagree on env_steps (seed" + std::to_string(g.runs[0].seed) +
+                            " has " + std::to_string(g.runs[0].env_steps.size()) +
+                            " evaluations, seed" + std::to_string(r.seed) + " has " +
+                            std::to_string(r.env_steps.size()) +
+                            " or other steps); refusing to mix runs of different configs");
 }
 
 json interval_json(const Interval& i) {
@@ -310,8 +321,7 @@ EnvKMin env_k_min(const std::string& env, const std::string& setting,
   EnvKMin out{env, setting, std::nullopt, std::nullopt, "", 0};
   std::vector<KScore> fixed;
   for (const ReportRow& r : table) {
-    if (r.env != env || r.setting != setting ||
-        (r.projection != "none" && r.projection != "fixed"))
+    if (r.env != env || r.setting != setting || (r.projection != "none" && r.projection != "fixed"))
       continue;
     if (r.projection == "none") out.baseline = r.iqm;
     if (r.projection == "fixed") fixed.push_back({r.k, r.iqm});
@@ -375,7 +385,16 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
   Report report;
   std::map<GroupKey, Group> groups;
   std::map<std::string, std::string> from;
-  for (const std::string& dir : sweep_dirs) scan_sweep(dir, report, groups, from);
+  std::set<std::string> seen;
+  for (const std::string& dir : sweep_dirs)
+    scan_sweep(dir, options.variants, report, groups, from, seen);
+  for (const std::string& v : options.variants) {
+    if (seen.count(v)) continue;
+    std::string accepted;
+    for (const std::string& s : seen) accepted += (accepted.empty() ? "" : ", ") + s;
+    throw InputError("report: no sweep directory holds variant '" + v + "'; accepted: " + accepted);
+  }
+  ORTHORL_CHECK_INPUT(!groups.empty(), "report: none of the variants asked for has a finished run");
   std::vector<std::string> envs;
   std::vector<std::pair<std::string, std::string>> cells;  // (env, setting), in table order
   for (const auto& [key, g] : groups) {
@@ -387,8 +406,8 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
   // The table: final scores, IQM and interval per (env, variant).
   json table = json::array();
   for (const auto& [key, g] : groups) {
-    ReportRow row{g.env, g.variant, g.parsed.projection, g.parsed.k, g.parsed.setting,
-                  {},    {},        {},                  ""};
+    ReportRow row{g.env, g.variant, g.parsed.projection, g.parsed.k, g.parsed.setting, {}, {},
+                  {},    ""};
     Scores s(Eigen::Index(g.runs.size()), 1);
     for (size_t r = 0; r < g.runs.size(); ++r) {
       row.seeds.push_back(g.runs[r].seed);

@@ -45,6 +45,9 @@ inline constexpr int kDefaultCurveResamples = 5'000;
 struct ReportOptions {
   BootstrapOptions bootstrap;  // resamples, confidence and seed of the table's intervals
   int curve_resamples = kDefaultCurveResamples;  // replicates per curve point (same seed)
+  // The variant directories to report ("none", "fixed-k2", "trainable-k2+lr=1e-4", ...), in
+  // every env; empty reports them all. Each one named must be in some sweep directory.
+  std::vector<std::string> variants;
 };
 
 // One (env, variant) row of the table.

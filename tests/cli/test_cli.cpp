@@ -151,6 +151,16 @@ TEST_CASE("report pools several sweeps into one table, and refuses runs they sha
   // The same sweep twice: its runs would count twice, so it is refused.
   CHECK(run({"report", a, a, "--out", out, "--no-plots"}, log) == 2);
   CHECK(read_file(log).find("CartPole-v1/none/seed0 is in both") != std::string::npos);
+  // --variants before the directories keeps one of them; a variant no sweep holds is refused.
+  REQUIRE(run({"report", "--variants", "fixed-k2", a, b, "--out", out, "--no-plots",
+               "--resamples", "100"}) == 0);
+  const nlohmann::json only = nlohmann::json::parse(read_file(out + "/report.json"));
+  REQUIRE(only["table"].size() == 1);
+  CHECK(only["table"][0]["variant"] == "fixed-k2");
+  CHECK(run({"report", a, b, "--out", out, "--variants", "none,gaussian-k2", "--no-plots"}, log) ==
+        2);
+  CHECK(read_file(log).find("no sweep directory holds variant 'gaussian-k2'; accepted: "
+                            "fixed-k2, none") != std::string::npos);
 }
 
 TEST_CASE("bad input stops with one sentence and status 2") {

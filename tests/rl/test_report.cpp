@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "rl/experiments/report.hpp"
 #include "rl/core/run_layout.hpp"
+#include "rl/experiments/report.hpp"
 #include "tensor/atomic_file.hpp"
 #include "tests/scratch.hpp"
 
@@ -47,9 +47,11 @@ std::string metrics_csv(const std::vector<double>& steps, const std::vector<doub
                         const std::vector<std::string>& ranks) {
   // The columns a DQN run writes (rl/core/run.cpp, rl/agents/dqn.hpp).
   const std::vector<std::string> columns = {
-      "env_steps", "wall_seconds", "steps_per_second", "eval_return_mean", "eval_return_std",
-      "train_return_mean", "train_episodes", "td_loss", "q_mean", "epsilon", "effective_rank",
-      "normalized_effective_rank", "z_norm", "h_norm"};
+      "env_steps",        "wall_seconds",    "steps_per_second",
+      "eval_return_mean", "eval_return_std", "train_return_mean",
+      "train_episodes",   "td_loss",         "q_mean",
+      "epsilon",          "effective_rank",  "normalized_effective_rank",
+      "z_norm",           "h_norm"};
   std::string csv;
   for (size_t c = 0; c < columns.size(); ++c) csv += std::string(c ? "," : "") + columns[c];
   csv += "\n";
@@ -91,8 +93,8 @@ void write_run(const std::string& sweep, const std::string& env, const std::stri
   write_text(dir + "/metrics.csv", metrics_csv(steps, returns, ranks));
   // A run names its variant without the sweep's --grid setting.
   const std::string base = variant.substr(0, variant.find('+'));
-  json summary = {{"env", env},   {"variant", base}, {"status", status},
-                  {"seed", seed}, {"env_steps", 3000},  {"final_eval_return", final_return}};
+  json summary = {{"env", env},   {"variant", base},   {"status", status},
+                  {"seed", seed}, {"env_steps", 3000}, {"final_eval_return", final_return}};
   // The baseline's summaries record its width, k = D, as run_summary() writes it.
   if (base == "none") summary["k"] = 128;
   write_text(dir + "/summary.json", summary.dump(2) + "\n");
@@ -236,7 +238,8 @@ TEST_CASE("report reads runs that predate the feature-norm columns, their norms 
   const std::string path = run_dir(dir.str(), "CartPole-v1", "none", 1) + "/metrics.csv";
   std::string older, line;
   std::istringstream rows(read_file(path));
-  while (std::getline(rows, line)) older += line.substr(0, line.rfind(',', line.rfind(',') - 1)) + "\n";
+  while (std::getline(rows, line))
+    older += line.substr(0, line.rfind(',', line.rfind(',') - 1)) + "\n";
   REQUIRE(older.find("h_norm") == std::string::npos);
   write_text(path, older);
   write_report(dir.str(), fast_options());
@@ -245,6 +248,33 @@ TEST_CASE("report reads runs that predate the feature-norm columns, their norms 
   CHECK(near(c["eval_return"]["iqm"][2].get<double>(), 495));
   CHECK(c["h_norm"]["iqm"] == json({nullptr, nullptr, nullptr}));
   CHECK(c["z_norm"]["iqm"] == json({nullptr, nullptr, nullptr}));
+}
+
+TEST_CASE("report keeps only the variants asked for, across pooled sweeps, and names the rest") {
+  TempDir a("variants_a"), b("variants_b");
+  write_sweep(a.str());
+  write_text(b.str() + "/sweep.json", "{}\n");
+  for (int s = 0; s < 3; ++s) write_run(b.str(), "CartPole-v1", "gaussian-k2", s, 100 + s);
+  ReportOptions o = fast_options();
+  o.variants = {"none", "fixed-k2", "gaussian-k2"};
+  const Report r = write_report({a.str(), b.str()}, a.str() + "/out", o);
+  // Acrobot none and fixed-k2, CartPole none, fixed-k2 and gaussian-k2.
+  REQUIRE(r.table.size() == 5);
+  for (const ReportRow& x : r.table)
+    CHECK((x.variant == "none" || x.variant == "fixed-k2" || x.variant == "gaussian-k2"));
+  CHECK(row(r, "CartPole-v1", "gaussian-k2").seeds == std::vector<int>{0, 1, 2});
+  CHECK(r.k_min[1].k_min == 2);
+  // The runs left out are neither counted nor listed unfinished (CartPole fixed-k1, fixed-k4).
+  CHECK(r.finished_runs == 5 + 5 + 5 + 5 + 3);
+  CHECK(r.unfinished.empty());
+  // A sweep holding none of them adds nothing and is no error.
+  o.variants = {"gaussian-k2"};
+  CHECK(write_report({a.str(), b.str()}, a.str() + "/out", o).table.size() == 1);
+  o.variants = {"fixed-k3"};
+  CHECK_THROWS_WITH_AS(write_report({a.str(), b.str()}, a.str() + "/out", o),
+                       "report: no sweep directory holds variant 'fixed-k3'; accepted: fixed-k1, "
+                       "fixed-k2, fixed-k4, gaussian-k2, none, trainable-k2",
+                       std::invalid_argument);
 }
 
 TEST_CASE("report refuses a missing, empty or unfinished sweep directory, naming the path") {
@@ -329,7 +359,7 @@ TEST_CASE("a sweep with a --grid setting reports each setting apart, with its ow
   write_text(dir.str() + "/sweep.json", "{}\n");
   // At lr=1e-4 k = 2 recovers; at lr=1e-3 only k = 4 does.
   const std::map<std::string, std::vector<double>> scores = {
-      {"none+lr=1e-4", {500, 495, 498, 490}}, {"fixed-k2+lr=1e-4", {497, 499, 490, 500}},
+      {"none+lr=1e-4", {500, 495, 498, 490}},     {"fixed-k2+lr=1e-4", {497, 499, 490, 500}},
       {"fixed-k4+lr=1e-4", {499, 500, 496, 498}}, {"none+lr=1e-3", {400, 410, 405, 395}},
       {"fixed-k2+lr=1e-3", {100, 120, 90, 110}},  {"fixed-k4+lr=1e-3", {401, 409, 404, 398}}};
   for (const auto& [variant, s] : scores)
