@@ -73,10 +73,10 @@ int main() {
   nn::Linear l1(1, 16, nn::Init::kXavierUniform, rng), l2(16, 1, nn::Init::kXavierUniform, rng);
   std::vector<nn::Param*> params = nn::parameters<float>(l1);
   for (nn::Param* p : nn::parameters<float>(l2)) params.push_back(p);
-  nn::Adam adam(params, nn::AdamConfig{1e-2});
+  nn::Adam adam(params, nn::AdamConfig{2e-3});
   Tape<float> t;
   double first = 0, last = 0;
-  std::printf("\nfitting sin(2x) on [-2, 2] with Linear(1,16) softplus Linear(16,1), Adam 1e-2:\n");
+  std::printf("\nfitting sin(2x) on [-2, 2] with Linear(1,16) softplus Linear(16,1), Adam 2e-3:\n");
   for (int step = 0; step <= 2000; ++step) {
     t.clear();
     const Var pred = l2.forward(t, softplus(t, l1.forward(t, t.leaf(xs))));

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -83,6 +84,54 @@ std::vector<std::pair<std::string, std::string>> tutorial_quotes(const std::stri
   return out;
 }
 
+// The figures of a printed line, and the line with each replaced by '#'.
+std::pair<std::string, std::vector<double>> split_figures(const std::string& line) {
+  static const std::regex number(R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)");
+  std::pair<std::string, std::vector<double>> out;
+  std::string::const_iterator from = line.begin();
+  for (std::sregex_iterator it(line.begin(), line.end(), number), end; it != end; ++it) {
+    out.first.append(from, (*it)[0].first).push_back('#');
+    out.second.push_back(std::stod((*it)[0].str()));
+    from = (*it)[0].second;
+  }
+  out.first.append(from, line.end());
+  return out;
+}
+
+// Whether a quoted line is what a program printed, up to the CPU: the same words and layout, and
+// figures that agree to 2% or are both round-off (at most 1e-12). The vector width of
+// -march=native (AVX2 or AVX-512) changes the order of sums, so round-off figures and the last
+// digits of a float32 training loss differ from one CPU to another.
+bool same_line(const std::string& quoted, const std::string& printed) {
+  const auto [q_text, q] = split_figures(quoted);
+  const auto [p_text, p] = split_figures(printed);
+  if (q_text != p_text || q.size() != p.size()) return false;
+  for (size_t i = 0; i < q.size(); ++i) {
+    const double a = std::abs(q[i]), b = std::abs(p[i]);
+    const bool round_off = a <= 1e-12 && b <= 1e-12;
+    if (!round_off && std::abs(q[i] - p[i]) > 0.02 * std::max(a, b)) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// Whether the quoted block is a run of consecutive lines of the output (same_line).
+bool quoted_in(const std::string& quote, const std::string& output) {
+  const std::vector<std::string> q = lines_of(quote), o = lines_of(output);
+  for (size_t start = 0; start + q.size() <= o.size(); ++start) {
+    size_t i = 0;
+    while (i < q.size() && same_line(q[i], o[start + i])) ++i;
+    if (i == q.size()) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 // The learning check of REINFORCE: env steps per seed, and the median final return it needs.
@@ -118,8 +167,9 @@ TEST_CASE("docs/tutorial_tape.png shows the tape example 02 builds now") {
   CHECK(orthorl::read_file(fresh) == orthorl::read_file(docs + "tutorial_tape.dot"));
   // The picture is that source rendered, where Graphviz is installed to render it again.
   if (testing::run_program("/bin/sh", {"-c", "command -v dot"}).status != 0) {
-    MESSAGE("SKIPPED: the PNG check of docs/tutorial_tape.png needs Graphviz's dot "
-            "(apt-get install graphviz); the .dot check above ran");
+    MESSAGE(
+        "SKIPPED: the PNG check of docs/tutorial_tape.png needs Graphviz's dot "
+        "(apt-get install graphviz); the .dot check above ran");
     return;
   }
   const std::string png = tmpdir("tape_now.png");
@@ -211,13 +261,24 @@ TEST_CASE("example 05_reinforce: an env without discrete actions is refused befo
   CHECK(!fs::exists(dir));
 }
 
+TEST_CASE("a quoted line matches its printed line up to round-off and 2%, and nothing else") {
+  CHECK(same_line("  step    5  err 1.110e-16  loss 0.00072",
+                  "  step    5  err 6.661e-16  loss 0.00073"));
+  CHECK_FALSE(same_line("  step    5  loss 0.00072", "  step    5  loss 0.00075"));
+  CHECK_FALSE(same_line("  step    5  loss 0.00072", "  step    6  loss 0.00072"));
+  CHECK_FALSE(same_line("err 1.110e-16 holds", "err 1.110e-16 fails"));
+  CHECK_FALSE(same_line("err 1.110e-16", "err 1.110e-10"));
+  CHECK(quoted_in("b 1\nc 2\n", "a 0\nb 1\nc 2.01\nd\n"));
+  CHECK_FALSE(quoted_in("b 1\nc 2\n", "b 1\nx\nc 2\n"));
+}
+
 TEST_CASE("docs/tutorial.md quotes what the examples print") {
   const auto quotes = tutorial_quotes("output");
   REQUIRE(quotes.size() >= 4);
 #ifdef NDEBUG
   for (const auto& [name, text] : quotes) {
     INFO(name << " no longer prints the quoted block:\n" << text);
-    CHECK(run(example(name)).text.find(text) != std::string::npos);
+    CHECK(quoted_in(text, run(example(name)).text));
   }
 #else
   MESSAGE("quotes are compared in Release builds only: other builds round differently");
