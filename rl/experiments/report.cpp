@@ -383,6 +383,7 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
                     const ReportOptions& options) {
   ORTHORL_CHECK_INPUT(!sweep_dirs.empty(), "report: no sweep directory given");
   Report report;
+  report.variants = options.variants;
   std::map<GroupKey, Group> groups;
   std::map<std::string, std::string> from;
   std::set<std::string> seen;
@@ -492,6 +493,7 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
         {"seed", b.seed}}},
       {"recovery_rule", "IQM_k >= IQM_none - 0.05 |IQM_none| and the intervals intersect"},
       {"runs", {{"finished", report.finished_runs}, {"unfinished", report.unfinished}}},
+      {"variants", report.variants.empty() ? json("all") : json(report.variants)},
       {"envs", envs},
       {"table", table},
       {"k_min", k_min},

@@ -85,6 +85,8 @@ struct Report {
   std::vector<EnvKMin> k_min;    // one per env and setting, in table order
   int finished_runs = 0;
   std::vector<std::string> unfinished;  // run directories not (yet) finished
+  std::vector<std::string> variants;    // the variants it was limited to (options.variants), or
+                                        // empty: all of them
 };
 
 // Reads the sweep, computes the report and writes report.json, scores_rliable.json and

@@ -58,6 +58,17 @@ bool has_settings(const Report& report) {
                      [](const ReportRow& r) { return !r.setting.empty(); });
 }
 
+// The run counts, and the variants the report was limited to, if it was.
+std::string runs_line(const Report& report) {
+  std::string s = std::to_string(report.finished_runs) + " runs finished, " +
+                  std::to_string(report.unfinished.size()) + " unfinished";
+  if (report.variants.empty()) return s;
+  s += ", of the variants";
+  for (size_t i = 0; i < report.variants.size(); ++i)
+    s += (i == 0 ? " " : ", ") + report.variants[i];
+  return s + " (--variants)";
+}
+
 }  // namespace
 
 std::string EnvKMin::cell() const { return setting.empty() ? env : env + "+" + setting; }
@@ -93,8 +104,7 @@ std::string format_report(const Report& report) {
   out += "\n";
   for (const EnvKMin& m : report.k_min)
     out += "k_min " + m.cell() + ": " + k_min_text(m) + "\n";
-  out += std::to_string(report.finished_runs) + " runs finished, " +
-         std::to_string(report.unfinished.size()) + " unfinished\n";
+  out += runs_line(report) + "\n";
   return out;
 }
 
@@ -112,8 +122,7 @@ std::string format_report_markdown(const Report& report) {
   for (const std::string& c : caveat_lines(report)) out += "Caveat, " + c + ".\n\n";
   for (const EnvKMin& m : report.k_min)
     out += "- k_min " + m.cell() + ": " + k_min_text(m) + "\n";
-  out += "\n" + std::to_string(report.finished_runs) + " runs finished, " +
-         std::to_string(report.unfinished.size()) + " unfinished.\n";
+  out += "\n" + runs_line(report) + ".\n";
   return out;
 }
 

@@ -267,6 +267,17 @@ TEST_CASE("report keeps only the variants asked for, across pooled sweeps, and n
   // The runs left out are neither counted nor listed unfinished (CartPole fixed-k1, fixed-k4).
   CHECK(r.finished_runs == 5 + 5 + 5 + 5 + 3);
   CHECK(r.unfinished.empty());
+  // Every output names the filter; an unfiltered report says "all".
+  const std::string out = a.str() + "/out";
+  CHECK(json::parse(read_file(out + "/report.json"))["variants"] ==
+        json({"none", "fixed-k2", "gaussian-k2"}));
+  CHECK(read_file(out + "/report.md")
+            .find("23 runs finished, 0 unfinished, of the variants none, fixed-k2, gaussian-k2 "
+                  "(--variants).") != std::string::npos);
+  CHECK(format_report(r).find("of the variants none, fixed-k2, gaussian-k2") != std::string::npos);
+  write_report(a.str(), fast_options());
+  CHECK(json::parse(read_file(a.str() + "/report.json"))["variants"] == "all");
+  CHECK(read_file(a.str() + "/report.md").find("(--variants)") == std::string::npos);
   // A sweep holding none of them adds nothing and is no error.
   o.variants = {"gaussian-k2"};
   CHECK(write_report({a.str(), b.str()}, a.str() + "/out", o).table.size() == 1);
