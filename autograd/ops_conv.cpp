@@ -5,8 +5,11 @@
 // Direct (float, stride 1, no padding, output rows of 8 pixels, x without gradient: the MinAtar
 // encoder's 10 x 10 images and 3 x 3 kernel in an agent): one AVX2 vector is one output row, so
 // y and dW are summed in registers straight from x and dy, with no patch matrix and no packing.
-// aux holds w packed per block of filters; scratch, per sample chunk, the 8 lanes of every
-// partial dW and dbias (O K + O vectors).
+// On AVX-512 one vector holds the same row for two filters (lanes 0-7 and 8-15), so that a tap
+// loads x once for twice the multiply-adds; each lane adds the same terms in the same order as
+// on AVX2, so the bits are those of the AVX2 path. aux holds w packed per block of filters (and
+// on AVX-512, before that, per filter pair with each weight across its 8 lanes); scratch, per
+// sample chunk, the 8 lanes of every partial dW and dbias (O K + O vectors).
 //
 // GEMM (every other case): im2col of the whole batch and one product per GEMM. aux holds the
 // patches (R, K); index the input element of each (position, tap), -1 for padding; scratch
@@ -23,6 +26,9 @@
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
 #define ORTHORL_CONV_DIRECT 1
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+#define ORTHORL_CONV_DIRECT512 1
+#endif
 #endif
 
 namespace orthorl::autograd {
@@ -74,32 +80,56 @@ constexpr int kLanes = 8;  // floats of an AVX2 vector: the pixels of one output
 
 bool direct_fits(const ConvGeom& g) { return g.stride == 1 && g.pad == 0 && g.ow == kLanes; }
 
-constexpr int kFb = 4;      // filters per register block, forward and dW
-constexpr int kRows = 2;    // output rows per forward block: 8 accumulators, 4 + 2 loads a tap
-constexpr int kDwFb = 2;    // filters per dW block
-constexpr int kTaps = 6;    // taps per dW block: 12 accumulators, 2 + 6 loads a row
-constexpr int kGroup = 4;   // samples a dW block runs over before its accumulators go back
+constexpr int kFb = 4;     // filters per register block, forward and dW
+constexpr int kRows = 2;   // output rows per forward block: 8 accumulators, 4 + 2 loads a tap
+constexpr int kDwFb = 2;   // filters per dW block
+constexpr int kTaps = 6;   // taps per dW block: 12 accumulators, 2 + 6 loads a row
+constexpr int kGroup = 4;  // samples a dW block runs over before its accumulators go back
 
 template <int V>
 using Const = std::integral_constant<int, V>;
 
-// f(Const<FB>, o0) for blocks of kFb filters from o0, then one block of the rest.
+// f(Const<FB>, o0) for blocks of kFb filters over [begin, end), then one block of the rest.
 template <typename F>
-void for_each_filter_block(int o, F&& f) {
-  int o0 = 0;
-  for (; o0 + kFb <= o; o0 += kFb) f(Const<kFb>{}, o0);
-  if (o - o0 == 1) f(Const<1>{}, o0);
-  if (o - o0 == 2) f(Const<2>{}, o0);
-  if (o - o0 == 3) f(Const<3>{}, o0);
+void for_each_filter_block(int begin, int end, F&& f) {
+  int o0 = begin;
+  for (; o0 + kFb <= end; o0 += kFb) f(Const<kFb>{}, o0);
+  if (end - o0 == 1) f(Const<1>{}, o0);
+  if (end - o0 == 2) f(Const<2>{}, o0);
+  if (end - o0 == 3) f(Const<3>{}, o0);
 }
 
-// w (O, K) packed per block of kFb filters as (K, FB): wp[o0 K + tap FB + f] = w[o0 + f][tap].
+#if ORTHORL_CONV_DIRECT512
+constexpr int kPairs = 4;    // filter pairs per forward block (8 filters)
+constexpr int kRows512 = 4;  // output rows per forward block: 16 accumulators, 4 + 4 loads a tap
+constexpr int kDwPairs = 2;  // filter pairs per dW block (4 filters)
+constexpr int kTaps512 = 9;  // taps per dW block: 18 accumulators, 4 + 9 loads a row
+// The filters the AVX-512 kernels take, forward and dW: whole blocks; the rest go to AVX2's.
+int forward512_filters(const ConvGeom& g) { return g.o / (2 * kPairs) * (2 * kPairs); }
+int dw512_filters(const ConvGeom& g) { return g.o / (2 * kDwPairs) * (2 * kDwPairs); }
+#else
+int forward512_filters(const ConvGeom&) { return 0; }
+#endif
+
+// Floats of aux: w per block of kFb filters (O K), then the AVX-512 blocks' pairs (16 a tap).
+int64_t packed_floats(const ConvGeom& g) {
+  return int64_t(g.o) * g.k() + int64_t(forward512_filters(g)) * g.k() * kLanes;
+}
+
+// w (O, K) packed per block of kFb filters as (K, FB): wp[o0 K + tap FB + f] = w[o0 + f][tap];
+// then, from wp + O K, per pair of filters (2q, 2q + 1) of the AVX-512 blocks, (K, 16):
+// lanes 0-7 hold w[2q][tap] and lanes 8-15 w[2q + 1][tap].
 void pack_filters(const ConvGeom& g, const float* w, float* wp) {
   const int kk = g.k();
-  for_each_filter_block(g.o, [&](auto fb, int o0) {
+  for_each_filter_block(0, g.o, [&](auto fb, int o0) {
     for (int tap = 0; tap < kk; ++tap)
       for (int f = 0; f < fb(); ++f) wp[o0 * kk + tap * fb() + f] = w[(o0 + f) * kk + tap];
   });
+  float* pairs = wp + int64_t(g.o) * kk;
+  for (int q = 0; q < forward512_filters(g) / 2; ++q)
+    for (int tap = 0; tap < kk; ++tap)
+      for (int l = 0; l < 2 * kLanes; ++l)
+        pairs[(int64_t(q) * kk + tap) * 2 * kLanes + l] = w[(2 * q + l / kLanes) * kk + tap];
 }
 
 // Rows [oy, oy + RB) of one sample's y, filters [o0, o0 + FB): RB x FB vectors of 8 pixels start
@@ -126,10 +156,57 @@ void direct_forward(const ConvGeom& g, const float* xs, const float* wp, const f
       _mm256_storeu_ps(ys + ((o0 + f) * g.oh + oy + r) * kLanes, acc[r][f]);
 }
 
-// One sample's y: every filter block over the rows in pairs, then the last row if odd.
+#if ORTHORL_CONV_DIRECT512
+// Rows [oy, oy + RB) of one sample's y, the kPairs filter pairs from o0 (pairs: their packed
+// weights): as direct_forward, a vector holding the row for filters 2q and 2q + 1.
+template <int RB>
+void direct_forward512(const ConvGeom& g, const float* xs, const float* pairs, const float* bias,
+                       const int* tap_at, float* ys, int o0, int oy) {
+  const int kk = g.k();
+  const float* wb = pairs + int64_t(o0 / 2) * kk * 2 * kLanes;
+  __m512 acc[RB][kPairs];
+  for (int q = 0; q < kPairs; ++q) {
+    const __m512 b = _mm512_insertf32x8(_mm512_set1_ps(bias[o0 + 2 * q]),
+                                        _mm256_set1_ps(bias[o0 + 2 * q + 1]), 1);
+    for (int r = 0; r < RB; ++r) acc[r][q] = b;
+  }
+  const float* x0 = xs + oy * g.w;
+  for (int tap = 0; tap < kk; ++tap) {
+    __m512 xv[RB];
+    for (int r = 0; r < RB; ++r)
+      xv[r] = _mm512_broadcast_f32x8(_mm256_loadu_ps(x0 + tap_at[tap] + r * g.w));
+    for (int q = 0; q < kPairs; ++q) {
+      __m512 wv = _mm512_loadu_ps(wb + (int64_t(q) * kk + tap) * 2 * kLanes);
+      // In a register, as x in the AVX2 dW: as a memory operand it would be loaded RB times.
+      __asm__("" : "+v"(wv));
+      for (int r = 0; r < RB; ++r) acc[r][q] = _mm512_fmadd_ps(wv, xv[r], acc[r][q]);
+    }
+  }
+  for (int r = 0; r < RB; ++r)
+    for (int q = 0; q < kPairs; ++q) {
+      const int f = o0 + 2 * q;
+      _mm256_storeu_ps(ys + (f * g.oh + oy + r) * kLanes, _mm512_extractf32x8_ps(acc[r][q], 0));
+      _mm256_storeu_ps(ys + ((f + 1) * g.oh + oy + r) * kLanes,
+                       _mm512_extractf32x8_ps(acc[r][q], 1));
+    }
+}
+#endif
+
+// One sample's y: on AVX-512 the blocks of 2 kPairs filters over the rows in fours, then the
+// last rows; every other filter in blocks of kFb over the rows in pairs, then the last row.
 void direct_forward_sample(const ConvGeom& g, const float* xs, const float* wp, const float* bias,
                            const int* tap_at, float* ys) {
-  for_each_filter_block(g.o, [&](auto fb, int o0) {
+  const int o512 = forward512_filters(g);
+#if ORTHORL_CONV_DIRECT512
+  const float* pairs = wp + int64_t(g.o) * g.k();
+  for (int o0 = 0; o0 < o512; o0 += 2 * kPairs) {
+    int oy = 0;
+    for (; oy + kRows512 <= g.oh; oy += kRows512)
+      direct_forward512<kRows512>(g, xs, pairs, bias, tap_at, ys, o0, oy);
+    for (; oy < g.oh; ++oy) direct_forward512<1>(g, xs, pairs, bias, tap_at, ys, o0, oy);
+  }
+#endif
+  for_each_filter_block(o512, g.o, [&](auto fb, int o0) {
     int oy = 0;
     for (; oy + kRows <= g.oh; oy += kRows)
       direct_forward<fb(), kRows>(g, xs, wp, bias, tap_at, ys, o0, oy);
@@ -168,19 +245,69 @@ void direct_weight_grad(const ConvGeom& g, const float* dy, const float* x, cons
       _mm256_storeu_ps(lanes + (int64_t(o0 + f) * kk + t0 + t) * kLanes, acc[f][t]);
 }
 
-// dW lanes of up to kGroup consecutive samples: blocks of kDwFb filters x kTaps taps, then the
+#if ORTHORL_CONV_DIRECT512
+// dW lanes as direct_weight_grad, for the kDwPairs filter pairs from o0 and the kTaps512 taps
+// from t0: a vector holds the lanes of filters 2q and 2q + 1 at one tap.
+void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* x, const int* tap_at,
+                           int count, int o0, int t0, float* lanes) {
+  const int kk = g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();
+  auto lane = [&](int f, int t) { return lanes + (int64_t(f) * kk + t0 + t) * kLanes; };
+  __m512 acc[kDwPairs][kTaps512];
+  for (int q = 0; q < kDwPairs; ++q)
+    for (int t = 0; t < kTaps512; ++t)
+      acc[q][t] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(lane(o0 + 2 * q, t))),
+                                     _mm256_loadu_ps(lane(o0 + 2 * q + 1, t)), 1);
+  for (int s = 0; s < count; ++s) {
+    const float* dys = dy + int64_t(s) * op + o0 * g.oh * kLanes;
+    const float* xs = x + int64_t(s) * chw;
+    for (int oy = 0; oy < g.oh; ++oy) {
+      __m512 d[kDwPairs];
+      for (int q = 0; q < kDwPairs; ++q)
+        d[q] = _mm512_insertf32x8(
+            _mm512_castps256_ps512(_mm256_loadu_ps(dys + (2 * q * g.oh + oy) * kLanes)),
+            _mm256_loadu_ps(dys + ((2 * q + 1) * g.oh + oy) * kLanes), 1);
+      for (int t = 0; t < kTaps512; ++t) {
+        const __m512 xv = _mm512_broadcast_f32x8(_mm256_loadu_ps(xs + tap_at[t0 + t] + oy * g.w));
+        for (int q = 0; q < kDwPairs; ++q) acc[q][t] = _mm512_fmadd_ps(d[q], xv, acc[q][t]);
+      }
+    }
+  }
+  for (int q = 0; q < kDwPairs; ++q)
+    for (int t = 0; t < kTaps512; ++t) {
+      _mm256_storeu_ps(lane(o0 + 2 * q, t), _mm512_extractf32x8_ps(acc[q][t], 0));
+      _mm256_storeu_ps(lane(o0 + 2 * q + 1, t), _mm512_extractf32x8_ps(acc[q][t], 1));
+    }
+}
+#endif
+
+// dW lanes of up to kGroup consecutive samples: on AVX-512 the blocks of 2 kDwPairs filters x
+// kTaps512 taps, their remaining taps on AVX2; then blocks of kDwFb filters x kTaps taps, the
 // remaining taps one at a time, then the last filter if O is odd.
-void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* x,
-                              const int* tap_at, int count, float* lanes) {
-  const int kk = g.k(), fb_end = g.o / kDwFb * kDwFb, tb_end = kk / kTaps * kTaps;
-  for (int o0 = 0; o0 < fb_end; o0 += kDwFb) {
+void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* x, const int* tap_at,
+                              int count, float* lanes) {
+  const int kk = g.k(), tb_end = kk / kTaps * kTaps;
+  int o_begin = 0;
+#if ORTHORL_CONV_DIRECT512
+  o_begin = dw512_filters(g);
+  const int t512_end = kk / kTaps512 * kTaps512;
+  for (int o0 = 0; o0 < o_begin; o0 += 2 * kDwPairs) {
+    for (int t0 = 0; t0 < t512_end; t0 += kTaps512)
+      direct_weight_grad512(g, dy, x, tap_at, count, o0, t0, lanes);
+    for (int t0 = t512_end; t0 < kk; ++t0)
+      for (int f = o0; f < o0 + 2 * kDwPairs; f += kDwFb)
+        direct_weight_grad<kDwFb, 1>(g, dy, x, tap_at, count, f, t0, lanes);
+  }
+#endif
+  const int fb_end = o_begin + (g.o - o_begin) / kDwFb * kDwFb;
+  for (int o0 = o_begin; o0 < fb_end; o0 += kDwFb) {
     for (int t0 = 0; t0 < tb_end; t0 += kTaps)
       direct_weight_grad<kDwFb, kTaps>(g, dy, x, tap_at, count, o0, t0, lanes);
     for (int t0 = tb_end; t0 < kk; ++t0)
       direct_weight_grad<kDwFb, 1>(g, dy, x, tap_at, count, o0, t0, lanes);
   }
   for (int o0 = fb_end; o0 < g.o; ++o0)
-    for (int t0 = 0; t0 < kk; ++t0) direct_weight_grad<1, 1>(g, dy, x, tap_at, count, o0, t0, lanes);
+    for (int t0 = 0; t0 < kk; ++t0)
+      direct_weight_grad<1, 1>(g, dy, x, tap_at, count, o0, t0, lanes);
 }
 
 // The sum of a vector's 8 lanes, in lane order.
@@ -244,12 +371,12 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
   ORTHORL_CHECK(stride >= 1 && padding >= 0, "conv2d: stride " + std::to_string(stride) +
                                                  ", padding " + std::to_string(padding) +
                                                  "; accepted: stride >= 1, padding >= 0");
-  ConvGeom g{v.dim(0), v.dim(1), v.dim(2), v.dim(3), k.dim(0), k.dim(2), k.dim(3), stride,
-             padding, 0, 0};
+  ConvGeom g{v.dim(0), v.dim(1), v.dim(2), v.dim(3), k.dim(0), k.dim(2),
+             k.dim(3), stride,   padding,  0,        0};
   g.oh = (g.h + 2 * padding - g.kh) / stride + 1;
   g.ow = (g.w + 2 * padding - g.kw) / stride + 1;
-  ORTHORL_CHECK(g.oh >= 1 && g.ow >= 1, "conv2d: kernel " + k.shape().str() +
-                                            " does not fit input " + v.shape().str());
+  ORTHORL_CHECK(g.oh >= 1 && g.ow >= 1,
+                "conv2d: kernel " + k.shape().str() + " does not fit input " + v.shape().str());
   ORTHORL_CHECK(t.value(bias).numel() == g.o, "conv2d: bias " + t.value(bias).shape().str() +
                                                   "; accepted: " + std::to_string(g.o) +
                                                   " elements");
@@ -264,14 +391,13 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
       for (int ch = 0, e = 0; ch < g.c; ++ch)
         for (int ky = 0; ky < g.kh; ++ky)
           for (int kx = 0; kx < g.kw; ++kx) n.index[size_t(e++)] = (ch * g.h + ky) * g.w + kx;
-      n.aux.resize(Shape{g.o, g.k()});
+      n.aux.resize(Shape{int(packed_floats(g))});
       pack_filters(g, k.data(), n.aux.data());
       const int chw = g.c * g.h * g.w, op = g.o * g.p();
       for_each_chunk(g, [&](int s0, int s1) {
         for (int s = s0; s < s1; ++s)
-          direct_forward_sample(g, v.data() + int64_t(s) * chw, n.aux.data(),
-                                t.value(bias).data(), n.index.data(),
-                                n.value.data() + int64_t(s) * op);
+          direct_forward_sample(g, v.data() + int64_t(s) * chw, n.aux.data(), t.value(bias).data(),
+                                n.index.data(), n.value.data() + int64_t(s) * op);
       });
       n.backward = direct_backward;
       return Var{t.size() - 1};

@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include "autograd/ops.hpp"
 #include "grad_helpers.hpp"
 #include "tensor/gemm.hpp"
@@ -30,9 +32,11 @@ TEST_CASE("fused layer_norm equals the composed version") {
 }
 
 TEST_CASE("conv2d gradient matches finite differences with stride and padding") {
-  struct Case { int n, c, h, w, o, k, stride, pad; };
-  for (const Case& c : {Case{2, 2, 5, 5, 3, 3, 1, 0}, Case{1, 3, 6, 5, 2, 3, 2, 1},
-                        Case{2, 1, 4, 4, 2, 2, 1, 1}}) {
+  struct Case {
+    int n, c, h, w, o, k, stride, pad;
+  };
+  for (const Case& c :
+       {Case{2, 2, 5, 5, 3, 3, 1, 0}, Case{1, 3, 6, 5, 2, 3, 2, 1}, Case{2, 1, 4, 4, 2, 2, 1, 1}}) {
     CAPTURE(c.stride);
     CAPTURE(c.pad);
     const auto x = random_tensor(Shape{c.n, c.c, c.h, c.w}, 51);
@@ -115,48 +119,92 @@ TEST_CASE("conv2d over a batch cut into sample chunks equals a direct loop, forw
   CHECK(ew.array().abs().maxCoeff() > 1);
 }
 
-TEST_CASE("float conv2d on 10 x 10 images with a 3 x 3 kernel (the direct path) equals a loop") {
-  // 16 filters (two blocks of 8) over 4 channels (36 taps: blocks of 6), and 13 filters over 3
-  // (27 taps: a 5-filter block and the tap and filter remainders); 1024 samples in 4 chunks.
-  for (auto [o, c] : {std::pair{16, 4}, std::pair{13, 3}}) {
-    CAPTURE(o);
-    const int n = 1024, side = 10, kk = 3, out = 8;
+TEST_CASE(
+    "float conv2d with output rows of 8 pixels (the direct path) equals a loop, bit for bit") {
+  // The direct path's contract: each y is the bias plus w x tap by tap in (channel, ky, kx)
+  // order in fused multiply-adds; each dW (dbias) lane sums dy x (dy) over a chunk's samples,
+  // then its rows, in fused multiply-adds (additions); a chunk's 8 lanes are added in order, and
+  // the chunks in order. Cases: 16 filters over 4 channels (the MinAtar encoder: whole blocks
+  // of every kernel), 13 over 3 (filter remainders), and 16 over 2 channels of 11 x 9 images
+  // with a 3 x 2 kernel (9 output rows and 12 taps: row and tap remainders).
+  struct Case {
+    int o, c, h, w, kh, kw;
+  };
+  for (const Case& k :
+       {Case{16, 4, 10, 10, 3, 3}, Case{13, 3, 10, 10, 3, 3}, Case{16, 2, 11, 9, 3, 2}}) {
+    CAPTURE(k.o);
+    CAPTURE(k.c);
+    const int n = 1024, oh = k.h - k.kh + 1, ow = k.w - k.kw + 1, taps = k.c * k.kh * k.kw;
+    REQUIRE(ow == 8);
     Rng rng(62);
-    Tensor x(Shape{n, c, side, side}), w(Shape{o, c, kk, kk}), b(Shape{o}), r(Shape{n, o, out, out});
+    Tensor x(Shape{n, k.c, k.h, k.w}), w(Shape{k.o, k.c, k.kh, k.kw}), b(Shape{k.o}),
+        r(Shape{n, k.o, oh, ow});
     for (Tensor* v : {&x, &w, &b, &r})
       for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = float(rng.uniform(-1, 1));
     Tensor dw(w.shape()), db(b.shape());
     Tape<float> t;
     Var y = conv2d(t, t.leaf(x), t.leaf(w, &dw), t.leaf(b, &db));
     t.backward(y, r);
-    Tensor64 ey(r.shape()), ew(w.shape()), eb(b.shape());
+    auto xat = [&](int s, int tap, int oy, int ox) {
+      const int ch = tap / (k.kh * k.kw), ky = tap / k.kw % k.kh, kx = tap % k.kw;
+      return x[((int64_t(s) * k.c + ch) * k.h + oy + ky) * k.w + ox + kx];
+    };
+    auto rat = [&](int s, int f, int oy, int ox) {
+      return r[((int64_t(s) * k.o + f) * oh + oy) * ow + ox];
+    };
+    // y, and in float64 its sum, dW and dbias for the scale of the rounding.
+    Tensor ey(r.shape());
+    Tensor64 ey64(r.shape()), ew64(w.shape()), eb64(b.shape());
     for (int s = 0; s < n; ++s)
-      for (int f = 0; f < o; ++f)
-        for (int oy = 0; oy < out; ++oy)
-          for (int ox = 0; ox < out; ++ox) {
-            const int64_t at = ((int64_t(s) * o + f) * out + oy) * out + ox;
-            double acc = b[f];
-            for (int ch = 0; ch < c; ++ch)
-              for (int ky = 0; ky < kk; ++ky)
-                for (int kx = 0; kx < kk; ++kx) {
-                  const double xv = x[((int64_t(s) * c + ch) * side + oy + ky) * side + ox + kx];
-                  const int wi = ((f * c + ch) * kk + ky) * kk + kx;
-                  acc += double(w[wi]) * xv;
-                  ew[wi] += double(r[at]) * xv;
-                }
+      for (int f = 0; f < k.o; ++f)
+        for (int oy = 0; oy < oh; ++oy)
+          for (int ox = 0; ox < ow; ++ox) {
+            float acc = b[f];
+            double acc64 = b[f];
+            for (int tap = 0; tap < taps; ++tap) {
+              acc = std::fma(w[f * taps + tap], xat(s, tap, oy, ox), acc);
+              acc64 += double(w[f * taps + tap]) * xat(s, tap, oy, ox);
+              ew64[f * taps + tap] += double(rat(s, f, oy, ox)) * xat(s, tap, oy, ox);
+            }
+            const int64_t at = ((int64_t(s) * k.o + f) * oh + oy) * ow + ox;
             ey[at] = acc;
-            eb[f] += r[at];
+            ey64[at] = acc64;
+            eb64[f] += rat(s, f, oy, ox);
           }
-    // Relative to the sums' scale: 36 terms for y, 65,536 for dW and dbias.
+    CHECK(t.value(y).identical(ey));
+    // dW and dbias over the chunks the conv cuts the batch into (they depend on the shape only).
+    const int chunks = std::min<int>(n, gemm_blocks(int64_t(n) * oh * ow * k.o * taps));
+    const int per = (n + chunks - 1) / chunks;
+    Tensor ew(w.shape()), eb(b.shape());
+    for (int f = 0; f < k.o; ++f)
+      for (int tap = -1; tap < taps; ++tap) {  // tap -1: the bias
+        float total = 0;
+        for (int s0 = 0; s0 < n; s0 += per) {
+          float lanes[8] = {};
+          for (int s = s0; s < std::min(n, s0 + per); ++s)
+            for (int oy = 0; oy < oh; ++oy)
+              for (int ox = 0; ox < ow; ++ox)
+                lanes[ox] = tap < 0 ? lanes[ox] + rat(s, f, oy, ox)
+                                    : std::fma(rat(s, f, oy, ox), xat(s, tap, oy, ox), lanes[ox]);
+          float sum = 0;
+          for (float l : lanes) sum += l;
+          total += sum;
+        }
+        (tap < 0 ? eb[f] : ew[f * taps + tap]) = total;
+      }
+    CHECK(dw.identical(ew));
+    CHECK(db.identical(eb));
+    // And the sums are the convolution's: relative to their scale (taps terms for y, n P for dW
+    // and dbias), float32 is within 1e-6 of float64.
     auto worst = [](const Tensor& a, const Tensor64& e, double scale) {
       double m = 0;
       for (int64_t i = 0; i < e.numel(); ++i) m = std::max(m, std::abs(a[i] - e[i]) / scale);
       return m;
     };
-    CHECK(worst(t.value(y), ey, c * kk * kk) < 1e-6);
-    CHECK(worst(dw, ew, n * out * out) < 1e-6);
-    CHECK(worst(db, eb, n * out * out) < 1e-6);
-    CHECK(ew.array().abs().maxCoeff() > 10);
+    CHECK(worst(t.value(y), ey64, taps) < 1e-6);
+    CHECK(worst(dw, ew64, n * oh * ow) < 1e-6);
+    CHECK(worst(db, eb64, n * oh * ow) < 1e-6);
+    CHECK(ew64.array().abs().maxCoeff() > 10);
   }
 }
 
@@ -166,7 +214,7 @@ TEST_CASE("conv2d gives the same bits at 1 and 2 threads, forward and backward")
   Tensor x(Shape{n, c, side, side}), w(Shape{o, c, 3, 3}), b(Shape{o}), r(Shape{n, o, 8, 8});
   for (Tensor* v : {&x, &w, &b, &r})
     for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = float(rng.uniform(-1, 1));
-  // With a gradient for x (the GEMM path) and without (the direct path on AVX2).
+  // With a gradient for x (the GEMM path) and without (the direct path on AVX2 and AVX-512).
   for (bool input_grad : {true, false}) {
     CAPTURE(input_grad);
     std::vector<Tensor> out;
