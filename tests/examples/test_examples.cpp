@@ -114,16 +114,9 @@ bool same_line(const std::string& quoted, const std::string& printed) {
   return true;
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
 // Whether the quoted block is a run of consecutive lines of the output (same_line).
 bool quoted_in(const std::string& quote, const std::string& output) {
-  const std::vector<std::string> q = lines_of(quote), o = lines_of(output);
+  const std::vector<std::string> q = testing::lines(quote), o = testing::lines(output);
   for (size_t start = 0; start + q.size() <= o.size(); ++start) {
     size_t i = 0;
     while (i < q.size() && same_line(q[i], o[start + i])) ++i;
