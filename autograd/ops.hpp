@@ -63,6 +63,7 @@ template <typename T> Var log_softmax(Tape<T>& t, Var x);    // y_ij = x_ij - lo
 template <typename T>
 Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a = false, bool transpose_b = false);
 // y = x w + b, or relu(x w + b): x (N,I), w (I,O), b (O) -> (N,O). Fused: one node, one pass.
+// x may also be (N, d1, ..., dk) with d1 ... dk = I, read row by row as flatten(x) without a copy.
 template <typename T> Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu = false);
 
 // ---- shape (ops_shape.cpp) ----
@@ -80,8 +81,9 @@ template <typename T> Var stop_gradient(Tape<T>& t, Var x);  // y = x, dy/dx = 0
 // y = (x - mean_row) / sqrt(var_row + eps) * gamma + beta, per row of (N, F); gamma, beta (F).
 template <typename T> Var layer_norm(Tape<T>& t, Var x, Var gamma, Var beta, double eps = 1e-5);
 // x (N,C,H,W), w (O,C,KH,KW), bias (O) -> (N,O,H',W'); H' = (H + 2 pad - KH) / stride + 1.
+// With relu, y = relu(conv) in one node, as linear's.
 template <typename T>
-Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride = 1, int padding = 0);
+Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride = 1, int padding = 0, bool relu = false);
 
 // ---- composites of the primitives above (ops_composite.cpp) ----
 template <typename T> Var sigmoid(Tape<T>& t, Var x);           // y = 1 / (1 + e^-x)

@@ -17,7 +17,8 @@
 // gradient (R, K) and one partial dW and dbias (O K + O) per sample chunk.
 //
 // Both sum dW and dbias per sample chunk and add the chunks in order; the chunks depend on the
-// shapes alone, so the bits do not depend on the thread count.
+// shapes alone, so the bits do not depend on the thread count. With relu, y is clamped before it
+// is stored and dy masked where y = 0 as it is loaded: the bits of relu(conv2d) composed.
 #include <type_traits>
 
 #include "autograd/ops.hpp"
@@ -136,7 +137,7 @@ void pack_filters(const ConvGeom& g, const float* w, float* wp) {
 // at the bias and add w[f][tap] x[row + tap] over the taps in order (tap_at: offsets into x).
 template <int FB, int RB>
 void direct_forward(const ConvGeom& g, const float* xs, const float* wp, const float* bias,
-                    const int* tap_at, float* ys, int o0, int oy) {
+                    const int* tap_at, bool relu, float* ys, int o0, int oy) {
   const int kk = g.k();
   const float* wb = wp + o0 * kk;
   __m256 acc[RB][FB];
@@ -152,8 +153,10 @@ void direct_forward(const ConvGeom& g, const float* xs, const float* wp, const f
     }
   }
   for (int r = 0; r < RB; ++r)
-    for (int f = 0; f < FB; ++f)
+    for (int f = 0; f < FB; ++f) {
+      if (relu) acc[r][f] = _mm256_max_ps(acc[r][f], _mm256_setzero_ps());
       _mm256_storeu_ps(ys + ((o0 + f) * g.oh + oy + r) * kLanes, acc[r][f]);
+    }
 }
 
 #if ORTHORL_CONV_DIRECT512
@@ -161,7 +164,7 @@ void direct_forward(const ConvGeom& g, const float* xs, const float* wp, const f
 // weights): as direct_forward, a vector holding the row for filters 2q and 2q + 1.
 template <int RB>
 void direct_forward512(const ConvGeom& g, const float* xs, const float* pairs, const float* bias,
-                       const int* tap_at, float* ys, int o0, int oy) {
+                       const int* tap_at, bool relu, float* ys, int o0, int oy) {
   const int kk = g.k();
   const float* wb = pairs + int64_t(o0 / 2) * kk * 2 * kLanes;
   __m512 acc[RB][kPairs];
@@ -185,9 +188,9 @@ void direct_forward512(const ConvGeom& g, const float* xs, const float* pairs, c
   for (int r = 0; r < RB; ++r)
     for (int q = 0; q < kPairs; ++q) {
       const int f = o0 + 2 * q;
-      _mm256_storeu_ps(ys + (f * g.oh + oy + r) * kLanes, _mm512_extractf32x8_ps(acc[r][q], 0));
-      _mm256_storeu_ps(ys + ((f + 1) * g.oh + oy + r) * kLanes,
-                       _mm512_extractf32x8_ps(acc[r][q], 1));
+      const __m512 y = relu ? _mm512_max_ps(acc[r][q], _mm512_setzero_ps()) : acc[r][q];
+      _mm256_storeu_ps(ys + (f * g.oh + oy + r) * kLanes, _mm512_extractf32x8_ps(y, 0));
+      _mm256_storeu_ps(ys + ((f + 1) * g.oh + oy + r) * kLanes, _mm512_extractf32x8_ps(y, 1));
     }
 }
 #endif
@@ -195,42 +198,50 @@ void direct_forward512(const ConvGeom& g, const float* xs, const float* pairs, c
 // One sample's y: on AVX-512 the blocks of 2 kPairs filters over the rows in fours, then the
 // last rows; every other filter in blocks of kFb over the rows in pairs, then the last row.
 void direct_forward_sample(const ConvGeom& g, const float* xs, const float* wp, const float* bias,
-                           const int* tap_at, float* ys) {
+                           const int* tap_at, bool relu, float* ys) {
   const int o512 = forward512_filters(g);
 #if ORTHORL_CONV_DIRECT512
   const float* pairs = wp + int64_t(g.o) * g.k();
   for (int o0 = 0; o0 < o512; o0 += 2 * kPairs) {
     int oy = 0;
     for (; oy + kRows512 <= g.oh; oy += kRows512)
-      direct_forward512<kRows512>(g, xs, pairs, bias, tap_at, ys, o0, oy);
-    for (; oy < g.oh; ++oy) direct_forward512<1>(g, xs, pairs, bias, tap_at, ys, o0, oy);
+      direct_forward512<kRows512>(g, xs, pairs, bias, tap_at, relu, ys, o0, oy);
+    for (; oy < g.oh; ++oy) direct_forward512<1>(g, xs, pairs, bias, tap_at, relu, ys, o0, oy);
   }
 #endif
   for_each_filter_block(o512, g.o, [&](auto fb, int o0) {
     int oy = 0;
     for (; oy + kRows <= g.oh; oy += kRows)
-      direct_forward<fb(), kRows>(g, xs, wp, bias, tap_at, ys, o0, oy);
-    if (oy < g.oh) direct_forward<fb(), 1>(g, xs, wp, bias, tap_at, ys, o0, oy);
+      direct_forward<fb(), kRows>(g, xs, wp, bias, tap_at, relu, ys, o0, oy);
+    if (oy < g.oh) direct_forward<fb(), 1>(g, xs, wp, bias, tap_at, relu, ys, o0, oy);
   });
+}
+
+// The 8 floats of dy at e, zeroed where relu clamped y to 0 (y null: no relu), as relu's
+// backward selects them.
+__m256 load_dy(const float* dy, const float* y, int64_t e) {
+  const __m256 d = _mm256_loadu_ps(dy + e);
+  if (!y) return d;
+  return _mm256_and_ps(d, _mm256_cmp_ps(_mm256_loadu_ps(y + e), _mm256_setzero_ps(), _CMP_GT_OQ));
 }
 
 // dW lanes of samples [s0, s1) (consecutive dy and x), filters [o0, o0 + FB), taps
 // [t0, t0 + TB): lanes[f][t] += dy[s][f][row] x[s][row + tap] over the samples, then the rows.
 template <int FB, int TB>
-void direct_weight_grad(const ConvGeom& g, const float* dy, const float* x, const int* tap_at,
-                        int count, int o0, int t0, float* lanes) {
+void direct_weight_grad(const ConvGeom& g, const float* dy, const float* y, const float* x,
+                        const int* tap_at, int count, int o0, int t0, float* lanes) {
   const int kk = g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();
   __m256 acc[FB][TB];
   for (int f = 0; f < FB; ++f)
     for (int t = 0; t < TB; ++t)
       acc[f][t] = _mm256_loadu_ps(lanes + (int64_t(o0 + f) * kk + t0 + t) * kLanes);
   for (int s = 0; s < count; ++s) {
-    const float* dys = dy + int64_t(s) * op + o0 * g.oh * kLanes;
+    const int64_t e0 = int64_t(s) * op + o0 * g.oh * kLanes;
     const float* xs[TB];
     for (int t = 0; t < TB; ++t) xs[t] = x + int64_t(s) * chw + tap_at[t0 + t];
     for (int oy = 0; oy < g.oh; ++oy) {
       __m256 d[FB];
-      for (int f = 0; f < FB; ++f) d[f] = _mm256_loadu_ps(dys + (f * g.oh + oy) * kLanes);
+      for (int f = 0; f < FB; ++f) d[f] = load_dy(dy, y, e0 + (f * g.oh + oy) * kLanes);
       for (int t = 0; t < TB; ++t) {
         __m256 xv = _mm256_loadu_ps(xs[t] + oy * g.w);
         // Kept in a register: folded into each FMA as a memory operand, x would be loaded FB
@@ -248,8 +259,8 @@ void direct_weight_grad(const ConvGeom& g, const float* dy, const float* x, cons
 #if ORTHORL_CONV_DIRECT512
 // dW lanes as direct_weight_grad, for the kDwPairs filter pairs from o0 and the kTaps512 taps
 // from t0: a vector holds the lanes of filters 2q and 2q + 1 at one tap.
-void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* x, const int* tap_at,
-                           int count, int o0, int t0, float* lanes) {
+void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* y, const float* x,
+                           const int* tap_at, int count, int o0, int t0, float* lanes) {
   const int kk = g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();
   auto lane = [&](int f, int t) { return lanes + (int64_t(f) * kk + t0 + t) * kLanes; };
   __m512 acc[kDwPairs][kTaps512];
@@ -258,14 +269,14 @@ void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* x, c
       acc[q][t] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(lane(o0 + 2 * q, t))),
                                      _mm256_loadu_ps(lane(o0 + 2 * q + 1, t)), 1);
   for (int s = 0; s < count; ++s) {
-    const float* dys = dy + int64_t(s) * op + o0 * g.oh * kLanes;
+    const int64_t e0 = int64_t(s) * op + o0 * g.oh * kLanes;
     const float* xs = x + int64_t(s) * chw;
     for (int oy = 0; oy < g.oh; ++oy) {
       __m512 d[kDwPairs];
       for (int q = 0; q < kDwPairs; ++q)
         d[q] = _mm512_insertf32x8(
-            _mm512_castps256_ps512(_mm256_loadu_ps(dys + (2 * q * g.oh + oy) * kLanes)),
-            _mm256_loadu_ps(dys + ((2 * q + 1) * g.oh + oy) * kLanes), 1);
+            _mm512_castps256_ps512(load_dy(dy, y, e0 + (2 * q * g.oh + oy) * kLanes)),
+            load_dy(dy, y, e0 + ((2 * q + 1) * g.oh + oy) * kLanes), 1);
       for (int t = 0; t < kTaps512; ++t) {
         const __m512 xv = _mm512_broadcast_f32x8(_mm256_loadu_ps(xs + tap_at[t0 + t] + oy * g.w));
         for (int q = 0; q < kDwPairs; ++q) acc[q][t] = _mm512_fmadd_ps(d[q], xv, acc[q][t]);
@@ -283,8 +294,8 @@ void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* x, c
 // dW lanes of up to kGroup consecutive samples: on AVX-512 the blocks of 2 kDwPairs filters x
 // kTaps512 taps, their remaining taps on AVX2; then blocks of kDwFb filters x kTaps taps, the
 // remaining taps one at a time, then the last filter if O is odd.
-void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* x, const int* tap_at,
-                              int count, float* lanes) {
+void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* y, const float* x,
+                              const int* tap_at, int count, float* lanes) {
   const int kk = g.k(), tb_end = kk / kTaps * kTaps;
   int o_begin = 0;
 #if ORTHORL_CONV_DIRECT512
@@ -292,22 +303,22 @@ void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* x
   const int t512_end = kk / kTaps512 * kTaps512;
   for (int o0 = 0; o0 < o_begin; o0 += 2 * kDwPairs) {
     for (int t0 = 0; t0 < t512_end; t0 += kTaps512)
-      direct_weight_grad512(g, dy, x, tap_at, count, o0, t0, lanes);
+      direct_weight_grad512(g, dy, y, x, tap_at, count, o0, t0, lanes);
     for (int t0 = t512_end; t0 < kk; ++t0)
       for (int f = o0; f < o0 + 2 * kDwPairs; f += kDwFb)
-        direct_weight_grad<kDwFb, 1>(g, dy, x, tap_at, count, f, t0, lanes);
+        direct_weight_grad<kDwFb, 1>(g, dy, y, x, tap_at, count, f, t0, lanes);
   }
 #endif
   const int fb_end = o_begin + (g.o - o_begin) / kDwFb * kDwFb;
   for (int o0 = o_begin; o0 < fb_end; o0 += kDwFb) {
     for (int t0 = 0; t0 < tb_end; t0 += kTaps)
-      direct_weight_grad<kDwFb, kTaps>(g, dy, x, tap_at, count, o0, t0, lanes);
+      direct_weight_grad<kDwFb, kTaps>(g, dy, y, x, tap_at, count, o0, t0, lanes);
     for (int t0 = tb_end; t0 < kk; ++t0)
-      direct_weight_grad<kDwFb, 1>(g, dy, x, tap_at, count, o0, t0, lanes);
+      direct_weight_grad<kDwFb, 1>(g, dy, y, x, tap_at, count, o0, t0, lanes);
   }
   for (int o0 = fb_end; o0 < g.o; ++o0)
     for (int t0 = 0; t0 < kk; ++t0)
-      direct_weight_grad<1, 1>(g, dy, x, tap_at, count, o0, t0, lanes);
+      direct_weight_grad<1, 1>(g, dy, y, x, tap_at, count, o0, t0, lanes);
 }
 
 // The sum of a vector's 8 lanes, in lane order.
@@ -330,17 +341,19 @@ void direct_backward(Tape<float>& t, Node<float>& n) {
   n.scratch.resize(Shape{int(g.chunks() * per_chunk)});
   n.scratch.zero();
   const int* tap_at = n.index.data();
+  const float* y = n.i[6] ? n.value.data() : nullptr;  // relu: dy masks by y
   for_each_chunk(g, [&](int s0, int s1) {
     float* lanes = n.scratch.data() + (s0 / g.chunk_samples()) * per_chunk;
     for (int s = s0; dw_wanted && s < s1; s += kGroup)
-      direct_weight_grad_group(g, n.grad.data() + int64_t(s) * op, v.data() + int64_t(s) * chw,
-                               tap_at, std::min(kGroup, s1 - s), lanes);
+      direct_weight_grad_group(g, n.grad.data() + int64_t(s) * op, y ? y + int64_t(s) * op : y,
+                               v.data() + int64_t(s) * chw, tap_at, std::min(kGroup, s1 - s),
+                               lanes);
     for (int s = s0; s < s1; ++s) {
-      const float* dys = n.grad.data() + int64_t(s) * op;
       for (int f = 0; db_wanted && f < g.o; ++f) {
         __m256 acc = _mm256_loadu_ps(lanes + (ok + f) * kLanes);
         for (int oy = 0; oy < g.oh; ++oy)
-          acc = _mm256_add_ps(acc, _mm256_loadu_ps(dys + (f * g.oh + oy) * kLanes));
+          acc = _mm256_add_ps(
+              acc, load_dy(n.grad.data(), y, int64_t(s) * op + (f * g.oh + oy) * kLanes));
         _mm256_storeu_ps(lanes + (ok + f) * kLanes, acc);
       }
     }
@@ -362,7 +375,7 @@ void direct_backward(Tape<float>& t, Node<float>& n) {
 // dW += sum over chunks of dyt_c^T patches_c,  dbias += column sums of dyt,
 // dpatches = dyt W, scattered back onto dx (col2im).
 template <typename T>
-Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
+Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding, bool relu) {
   const TensorT<T>& v = t.value(x);
   const TensorT<T>& k = t.value(w);
   ORTHORL_CHECK(v.rank() == 4 && k.rank() == 4 && v.dim(1) == k.dim(1),
@@ -380,8 +393,8 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
   ORTHORL_CHECK(t.value(bias).numel() == g.o, "conv2d: bias " + t.value(bias).shape().str() +
                                                   "; accepted: " + std::to_string(g.o) +
                                                   " elements");
-  Node<T>& n = t.push("conv2d", {x, w, bias});
-  n.i = {g.kh, g.kw, stride, padding, g.oh, g.ow};
+  Node<T>& n = t.push(relu ? "conv2d_relu" : "conv2d", {x, w, bias});
+  n.i = {g.kh, g.kw, stride, padding, g.oh, g.ow, relu};
   n.value.resize(Shape{g.n, g.o, g.oh, g.ow});
 #if ORTHORL_CONV_DIRECT
   if constexpr (std::is_same_v<T, float>) {
@@ -397,7 +410,7 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
       for_each_chunk(g, [&](int s0, int s1) {
         for (int s = s0; s < s1; ++s)
           direct_forward_sample(g, v.data() + int64_t(s) * chw, n.aux.data(), t.value(bias).data(),
-                                n.index.data(), n.value.data() + int64_t(s) * op);
+                                n.index.data(), relu, n.value.data() + int64_t(s) * op);
       });
       n.backward = direct_backward;
       return Var{t.size() - 1};
@@ -420,7 +433,7 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
   });
   // yt (R, O) = patches (R, K) W^T (K, O) + bias, then y_s (O, P) = yt_s^T per sample.
   gemm<T>(cmap(n.aux.data(), g.rows(), g.k()), false, cmap(k.data(), g.o, g.k()), true,
-          n.scratch.mat(), false, GemmEpilogue<T>{t.value(bias).data(), false});
+          n.scratch.mat(), false, GemmEpilogue<T>{t.value(bias).data(), relu});
   for_each_chunk(g, [&](int s0, int s1) {
     for (int s = s0; s < s1; ++s)
       Eigen::Map<MatrixRM<T>>(n.value.data() + int64_t(s) * op, g.o, g.p()) =
@@ -441,10 +454,19 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
     T* dpatches = dyt + r * g.o;
     T* partials = dpatches + r * g.k();
     for_each_chunk(g, [&](int s0, int s1) {
-      // dyt_s (P, O) = dy_s^T; this chunk's dW (O, K) = dyt^T patches and dbias = sums of dyt.
-      for (int s = s0; s < s1; ++s)
-        Eigen::Map<MatrixRM<T>>(dyt + int64_t(s) * op, g.p(), g.o) =
-            cmap(n.grad.data() + int64_t(s) * op, g.o, g.p()).transpose();
+      // dyt_s (P, O) = dy_s^T (with relu, 0 where y is); this chunk's dW (O, K) = dyt^T patches
+      // and dbias = sums of dyt.
+      for (int s = s0; s < s1; ++s) {
+        Eigen::Map<MatrixRM<T>> dyt_s(dyt + int64_t(s) * op, g.p(), g.o);
+        const auto dy_s = cmap(n.grad.data() + int64_t(s) * op, g.o, g.p());
+        if (n.i[6])
+          dyt_s = (cmap(n.value.data() + int64_t(s) * op, g.o, g.p()).array() > T(0))
+                      .select(dy_s.array(), T(0))
+                      .matrix()
+                      .transpose();
+        else
+          dyt_s = dy_s.transpose();
+      }
       const int64_t row0 = int64_t(s0) * g.p(), rows = int64_t(s1 - s0) * g.p();
       T* part = partials + (s0 / g.chunk_samples()) * (ok + g.o);
       const auto dy_chunk = cmap(dyt + row0 * g.o, rows, g.o);
@@ -480,7 +502,7 @@ Var conv2d(Tape<T>& t, Var x, Var w, Var bias, int stride, int padding) {
   return Var{t.size() - 1};
 }
 
-template Var conv2d<float>(Tape<float>&, Var, Var, Var, int, int);
-template Var conv2d<double>(Tape<double>&, Var, Var, Var, int, int);
+template Var conv2d<float>(Tape<float>&, Var, Var, Var, int, int, bool);
+template Var conv2d<double>(Tape<double>&, Var, Var, Var, int, int, bool);
 
 }  // namespace orthorl::autograd

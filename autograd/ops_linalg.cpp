@@ -5,6 +5,16 @@
 
 namespace orthorl::autograd {
 
+namespace {
+
+// A (rows, cols) row-major view of contiguous storage.
+template <typename T>
+Eigen::Map<const MatrixRM<T>> cmap(const T* data, int64_t rows, int64_t cols) {
+  return Eigen::Map<const MatrixRM<T>>(data, rows, cols);
+}
+
+}  // namespace
+
 // y = op(a) op(b);  d op(a) += dy op(b)^T,  d op(b) += op(a)^T dy
 template <typename T>
 Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a, bool transpose_b) {
@@ -29,16 +39,18 @@ Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a, bool transpose_b) {
     const TensorT<T>& xv = t.value({n.in[0]});
     const TensorT<T>& wv = t.value({n.in[1]});
     // da: (dy op(b)^T) for plain a, its transpose (op(b) dy^T) for a^T.
+    // Each adds into its gradient, or writes it when nothing has reached it yet.
+    bool write = false;
     if (t.requires_grad({n.in[0]})) {
-      auto da = t.grad({n.in[0]}).mat();
-      if (!ta) gemm<T>(g.mat(), false, wv.mat(), !tb, da, true);
-      if (ta) gemm<T>(wv.mat(), tb, g.mat(), true, da, true);
+      auto da = t.grad_to_write({n.in[0]}, write).mat();
+      if (!ta) gemm<T>(g.mat(), false, wv.mat(), !tb, da, !write);
+      if (ta) gemm<T>(wv.mat(), tb, g.mat(), true, da, !write);
     }
     // db: (op(a)^T dy) for plain b, its transpose (dy^T op(a)) for b^T.
     if (t.requires_grad({n.in[1]})) {
-      auto db = t.grad({n.in[1]}).mat();
-      if (!tb) gemm<T>(xv.mat(), !ta, g.mat(), false, db, true);
-      if (tb) gemm<T>(g.mat(), true, xv.mat(), ta, db, true);
+      auto db = t.grad_to_write({n.in[1]}, write).mat();
+      if (!tb) gemm<T>(xv.mat(), !ta, g.mat(), false, db, !write);
+      if (tb) gemm<T>(g.mat(), true, xv.mat(), ta, db, !write);
     }
   };
   return Var{t.size() - 1};
@@ -53,14 +65,15 @@ Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu) {
   const TensorT<T>& xv = t.value(x);
   const TensorT<T>& wv = t.value(w);
   const TensorT<T>& bv = t.value(b);
-  ORTHORL_CHECK(xv.rank() == 2 && wv.rank() == 2 && xv.dim(1) == wv.dim(0) &&
+  ORTHORL_CHECK(xv.rank() >= 2 && wv.rank() == 2 && xv.numel() == int64_t(xv.dim(0)) * wv.dim(0) &&
                     bv.numel() == wv.dim(1),
                 "linear: x " + xv.shape().str() + ", w " + wv.shape().str() + ", b " +
-                    bv.shape().str() + "; accepted: x (N,I), w (I,O), b (O)");
+                    bv.shape().str() +
+                    "; accepted: x (N,I) or (N,...) of I per row, w (I,O), b (O)");
   Node<T>& n = t.push(relu ? "linear_relu" : "linear", {x, w, b});
   n.i[0] = relu;
   n.value.resize(Shape{xv.dim(0), wv.dim(1)});
-  gemm<T>(xv.mat(), false, wv.mat(), false, n.value.mat(), false,
+  gemm<T>(cmap(xv.data(), xv.dim(0), wv.dim(0)), false, wv.mat(), false, n.value.mat(), false,
           GemmEpilogue<T>{bv.data(), relu});
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const int rows = n.value.rows(), cols = n.value.cols();
@@ -80,11 +93,18 @@ Var linear(Tape<T>& t, Var x, Var w, Var b, bool relu) {
       for (int r = 0; r < rows; ++r)
         for (int c = 0; c < cols; ++c) db[c] += g[int64_t(r) * cols + c];
     }
+    // dx and dw are added, or written when nothing has reached them yet.
     const Eigen::Map<const MatrixRM<T>> gmat(g, rows, cols);
-    if (t.requires_grad({n.in[0]}))
-      gemm<T>(gmat, false, t.value({n.in[1]}).mat(), true, t.grad({n.in[0]}).mat(), true);
-    if (t.requires_grad({n.in[1]}))
-      gemm<T>(t.value({n.in[0]}).mat(), true, gmat, false, t.grad({n.in[1]}).mat(), true);
+    bool write = false;
+    const int in = t.value({n.in[1]}).dim(0);
+    if (t.requires_grad({n.in[0]})) {
+      Eigen::Map<MatrixRM<T>> dx(t.grad_to_write({n.in[0]}, write).data(), rows, in);
+      gemm<T>(gmat, false, t.value({n.in[1]}).mat(), true, dx, !write);
+    }
+    if (t.requires_grad({n.in[1]})) {
+      auto dw = t.grad_to_write({n.in[1]}, write).mat();
+      gemm<T>(cmap(t.value({n.in[0]}).data(), rows, in), true, gmat, false, dw, !write);
+    }
   };
   return Var{t.size() - 1};
 }

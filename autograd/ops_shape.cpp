@@ -9,7 +9,7 @@ namespace {
 // Calls f(iy, ix) for every element of y = permute(x, perm), in y's order, with the element of
 // x it copies: y's axis k is x's axis perm[k]. Axes are padded in front to rank 4.
 template <typename F>
-void for_each_permuted(const Shape& xs, const std::array<int, 6>& perm, F&& f) {
+void for_each_permuted(const Shape& xs, const std::array<int, 8>& perm, F&& f) {
   std::array<int64_t, 4> xstride{};
   int64_t step = 1;
   for (int k = xs.rank - 1; k >= 0; --k) {
@@ -42,7 +42,7 @@ Var reshape(Tape<T>& t, Var x, const Shape& s) {
   Node<T>& n = t.push("reshape", {x});
   n.value.resize(s);
   n.value.array() = v.array();
-  n.backward = [](Tape<T>& t, Node<T>& n) { t.grad({n.in[0]}).array() += n.grad.array(); };
+  n.backward = [](Tape<T>& t, Node<T>& n) { t.accumulate({n.in[0]}, n.grad.array()); };
   return Var{t.size() - 1};
 }
 
@@ -59,7 +59,7 @@ template <typename T>
 Var permute(Tape<T>& t, Var x, std::initializer_list<int> axes) {
   const TensorT<T>& v = t.value(x);
   const Shape& s = v.shape();
-  std::array<int, 6> perm{};
+  std::array<int, 8> perm{};
   std::array<bool, 4> seen{};
   bool ok = int(axes.size()) == s.rank;
   for (int k = 0; int a : axes) {

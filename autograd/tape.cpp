@@ -38,6 +38,7 @@ Node<T>& Tape<T>::push(const char* op, std::initializer_list<Var> inputs) {
   n.ext_value = nullptr;
   n.ext_grad = nullptr;
   n.requires_grad = any_grad;
+  n.grad_unreached = false;
   n.backward = nullptr;
   n.f = {};
   n.i = {};
@@ -68,12 +69,13 @@ template <typename T>
 void Tape<T>::zero_grads(Var out) {
   ORTHORL_CHECK(node(out).requires_grad,
                 "backward: the output does not depend on anything that requires grad");
-  // Intermediate gradients start at zero; leaf accumulators belong to the caller.
+  // Intermediate gradients start at zero, which grad() and grad_to_write() make true when they
+  // are first reached; leaf accumulators belong to the caller.
   for (int i = 0; i <= out.id; ++i) {
     Node<T>& n = nodes_[i];
     if (n.requires_grad && !n.ext_grad) {
       n.grad.resize(n.val().shape());
-      n.grad.zero();
+      n.grad_unreached = true;
     }
   }
 }
@@ -88,6 +90,7 @@ void Tape<T>::sweep(int from) {
       throw std::logic_error(std::string("backward: op '") + n.op + "' (node " +
                              std::to_string(i) + ", shape " + n.value.shape().str() +
                              ") requires grad but has no backward routine");
+    grad(Var{i});  // a node nothing reached has dL/d output = 0
     n.backward(*this, n);
   }
 }

@@ -45,9 +45,10 @@ struct Node {
   const TensorT<T>* ext_value = nullptr;  // leaf: the caller's value
   TensorT<T>* ext_grad = nullptr;         // leaf: the caller's gradient accumulator
   bool requires_grad = false;
+  bool grad_unreached = false;  // no contribution has reached grad yet: it reads as zero
   BackwardFn<T> backward = nullptr;
   std::array<double, 2> f{};  // op attributes: scalars (clamp bounds, eps, ...)
-  std::array<int, 6> i{};     // op attributes: integers (axis, stride, padding, ...)
+  std::array<int, 8> i{};     // op attributes: integers (axis, stride, padding, ...)
 
   const TensorT<T>& val() const { return ext_value ? *ext_value : value; }
   int n_in() const { return (in[0] >= 0) + (in[1] >= 0) + (in[2] >= 0); }
@@ -68,10 +69,35 @@ class Tape {
   Node<T>& push(const char* op, std::initializer_list<Var> inputs);
 
   const TensorT<T>& value(Var v) const { return node(v).val(); }
-  // dL/dv: the leaf's accumulator, or the node's own buffer.
+  // dL/dv: the leaf's accumulator, or the node's own buffer (zeroed here if nothing reached it).
   TensorT<T>& grad(Var v) {
     Node<T>& n = node(v);
+    if (n.ext_grad) return *n.ext_grad;
+    if (n.grad_unreached) {
+      n.grad.zero();
+      n.grad_unreached = false;
+    }
+    return n.grad;
+  }
+  // For a backward that can write its contribution to dL/dv instead of adding it: the buffer,
+  // and write = true when nothing has reached it yet, in which case the op must write every
+  // element (the buffer then holds stale values, not zeros). Writing spares backward() a pass
+  // that zeroes the buffer and the op a read of it: the large activations' gradients.
+  TensorT<T>& grad_to_write(Var v, bool& write) {
+    Node<T>& n = node(v);
+    write = !n.ext_grad && n.grad_unreached;
+    n.grad_unreached = false;
     return n.ext_grad ? *n.ext_grad : n.grad;
+  }
+  // dL/dv += e, for an Eigen array expression e of v's size; written when nothing reached dL/dv.
+  template <typename E>
+  void accumulate(Var v, const E& e) {
+    bool write = false;
+    auto g = grad_to_write(v, write).array();
+    if (write)
+      g = e;
+    else
+      g += e;
   }
   bool requires_grad(Var v) const { return node(v).requires_grad; }
   Node<T>& node(Var v) { return nodes_[check_id(v)]; }

@@ -41,8 +41,8 @@ Conv2dT<T> Conv2dT<T>::from_tensors(const TensorT<T>& weight, const TensorT<T>& 
 }
 
 template <typename T>
-Var Conv2dT<T>::forward(Tape<T>& t, Var x) {
-  return autograd::conv2d(t, x, weight.use(t), bias.use(t), stride, padding);
+Var Conv2dT<T>::forward(Tape<T>& t, Var x, bool relu) {
+  return autograd::conv2d(t, x, weight.use(t), bias.use(t), stride, padding, relu);
 }
 
 template struct Conv2dT<float>;

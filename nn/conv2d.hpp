@@ -20,7 +20,7 @@ struct Conv2dT {
   static Conv2dT from_tensors(const TensorT<T>& weight, const TensorT<T>& bias, int stride = 1,
                               int padding = 0);
 
-  Var forward(Tape<T>& t, Var x);
+  Var forward(Tape<T>& t, Var x, bool relu = false);  // relu: relu(conv), fused
 
   template <typename F>
   void for_each_param(const std::string& prefix, F&& f) {

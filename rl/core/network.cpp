@@ -62,15 +62,18 @@ BottleneckNet::Features BottleneckNet::features(Tape<float>& t, Var obs) {
     const int n = t.value(obs).dim(0);
     x = autograd::permute(t, autograd::reshape(t, x, Shape{n, height, width, channels}),
                           {0, 3, 1, 2});
-    x = conv->forward(t, x);  // (N, F, H', W')
-    if (conv_norm) {
+    if (!conv_norm) {
+      // relu(conv) in one node; the encoder's first linear reads it as (N, F H' W') in place.
+      x = conv->forward(t, x, true);
+    } else {
+      x = conv->forward(t, x);
       // LayerNorm over F at each position: (N, F, H', W') -> (N H' W', F) -> back to (N, ...).
       const Shape s = t.value(x).shape();
       x = autograd::permute(t, x, {0, 2, 3, 1});
       x = autograd::reshape(t, x, Shape{n * s[2] * s[3], s[1]});
       x = autograd::reshape(t, conv_norm->forward(t, x), Shape{n, s[1] * s[2] * s[3]});
+      x = autograd::relu(t, x);
     }
-    x = autograd::flatten(t, autograd::relu(t, x));
   }
   Features f;
   f.z = encoder.forward(t, x);

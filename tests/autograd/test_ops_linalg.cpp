@@ -90,10 +90,29 @@ TEST_CASE("linear gives the bits of matmul, add and relu composed, in float32 on
   }
 }
 
+TEST_CASE("linear reads an (N, ...) input as its flatten, bit for bit, gradients included") {
+  Rng rng(93);
+  Tensor x(Shape{64, 4, 3, 5}), w(Shape{60, 7}), b(Shape{7}), r(Shape{64, 7});
+  for (Tensor* v : {&x, &w, &b, &r})
+    for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = float(rng.uniform(-1, 1));
+  std::vector<Tensor> out;
+  for (bool flat : {true, false}) {
+    Tensor dx(x.shape()), dw(w.shape()), db(b.shape());
+    Tape<float> t;
+    Var xv = tanh(t, t.leaf(x, &dx));  // an intermediate, as the conv's output in the encoder
+    Var y = linear(t, flat ? flatten(t, xv) : xv, t.leaf(w, &dw), t.leaf(b, &db), true);
+    t.backward(y, r);
+    const Tensor* parts[] = {&t.value(y), &dx, &dw, &db};
+    for (const Tensor* v : parts) out.push_back(*v);
+  }
+  for (size_t i = 0; i < 4; ++i) CHECK(out[i].identical(out[i + 4]));
+}
+
 TEST_CASE("linear names its shapes when they do not chain") {
   Tape<float> t;
   Tensor x(Shape{3, 4}), w(Shape{4, 2}), b(Shape{3});
-  CHECK_THROWS_WITH_AS(linear(t, t.leaf(x), t.leaf(w), t.leaf(b)),
-                       "linear: x (3,4), w (4,2), b (3); accepted: x (N,I), w (I,O), b (O)",
-                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(
+      linear(t, t.leaf(x), t.leaf(w), t.leaf(b)),
+      "linear: x (3,4), w (4,2), b (3); accepted: x (N,I) or (N,...) of I per row, w (I,O), b (O)",
+      std::invalid_argument);
 }

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <type_traits>
 
 #include "autograd/ops.hpp"
 #include "grad_helpers.hpp"
@@ -232,6 +233,47 @@ TEST_CASE("conv2d gives the same bits at 1 and 2 threads, forward and backward")
       CHECK(out[i].identical(out[i + 4]));
     }
   }
+}
+
+TEST_CASE("conv2d with relu equals relu(conv2d), bit for bit, on both paths") {
+  // Float without an input gradient (the direct path where it fits: the MinAtar encoder, then
+  // filter, row and tap remainders), with one (the GEMM path), and double with stride and
+  // padding. About half the outputs are clamped, so the mask of dy is exercised.
+  struct Case {
+    int o, c, h, w, kh, kw, stride, pad;
+    bool input_grad;
+  };
+  auto run = [](const Case& k, auto zero, bool fused) {
+    using TensorType = std::conditional_t<std::is_same_v<decltype(zero), float>, Tensor, Tensor64>;
+    const int n = 96, oh = (k.h + 2 * k.pad - k.kh) / k.stride + 1;
+    const int ow = (k.w + 2 * k.pad - k.kw) / k.stride + 1;
+    Rng rng(64);
+    TensorType x(Shape{n, k.c, k.h, k.w}), w(Shape{k.o, k.c, k.kh, k.kw}), b(Shape{k.o}),
+        r(Shape{n, k.o, oh, ow});
+    for (TensorType* v : {&x, &w, &b, &r})
+      for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = decltype(zero)(rng.uniform(-1, 1));
+    TensorType dx(x.shape()), dw(w.shape()), db(b.shape());
+    Tape<decltype(zero)> t;
+    Var xv = t.leaf(x, k.input_grad ? &dx : nullptr), wv = t.leaf(w, &dw), bv = t.leaf(b, &db);
+    Var y = fused ? conv2d(t, xv, wv, bv, k.stride, k.pad, true)
+                  : relu(t, conv2d(t, xv, wv, bv, k.stride, k.pad));
+    t.backward(y, r);
+    return std::vector<TensorType>{t.value(y), dx, dw, db};
+  };
+  for (const Case& k :
+       {Case{16, 4, 10, 10, 3, 3, 1, 0, false}, Case{13, 3, 10, 10, 3, 3, 1, 0, false},
+        Case{16, 2, 11, 9, 3, 2, 1, 0, false}, Case{16, 4, 10, 10, 3, 3, 1, 0, true}}) {
+    CAPTURE(k.o);
+    CAPTURE(k.input_grad);
+    const auto fused = run(k, 0.0f, true), composed = run(k, 0.0f, false);
+    for (size_t i = 0; i < fused.size(); ++i) CHECK(fused[i].identical(composed[i]));
+    const int clamped = int((fused[0].array() == 0.0f).count());
+    CHECK(clamped > fused[0].numel() / 4);
+    CHECK(clamped < fused[0].numel() * 3 / 4);
+  }
+  const Case k64{5, 2, 7, 6, 3, 2, 2, 1, true};
+  const auto fused = run(k64, 0.0, true), composed = run(k64, 0.0, false);
+  for (size_t i = 0; i < fused.size(); ++i) CHECK(fused[i].identical(composed[i]));
 }
 
 TEST_CASE("conv2d rejects mismatched channels and oversized kernels") {

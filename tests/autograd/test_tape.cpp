@@ -51,6 +51,51 @@ TEST_CASE("running backward twice on the same tape gives identical bits") {
   CHECK(dw.identical(first));
 }
 
+TEST_CASE("a reused gradient buffer is written by its first contribution, never read stale") {
+  // backward() does not zero intermediate gradients: the first contribution writes (relu, a
+  // matmul's dx), the others add, and a node nothing reached reads as zero. Each step on a
+  // reused tape, whose buffers hold the last step's gradients, must equal a fresh tape's.
+  Tensor64 x(Shape{4, 3}), w(Shape{3, 2}, 0.5), dx(Shape{4, 3}), dw(Shape{3, 2});
+  auto step = [&](Tape<double>& t, unsigned seed, Tensor64* a_grad, Tensor64* unused_grad) {
+    Rng r(seed);
+    for (int64_t i = 0; i < x.numel(); ++i) x[i] = r.normal();
+    dx.zero();
+    dw.zero();
+    Var a = tanh(t, t.leaf(x, &dx));
+    Var unused = exp(t, a);  // requires grad, but the loss does not use it
+    Var loss = add(t, sum(t, relu(t, a)), sum(t, square(t, matmul(t, a, t.leaf(w, &dw)))));
+    t.backward(loss);
+    *a_grad = t.grad(a);
+    *unused_grad = t.grad(unused);
+  };
+  Tape<double> reused;
+  Tensor64 a_grad, unused_grad;
+  step(reused, 81, &a_grad, &unused_grad);
+  for (unsigned seed : {82u, 83u}) {
+    reused.clear();
+    step(reused, seed, &a_grad, &unused_grad);
+    const Tensor64 dx_reused = dx, dw_reused = dw;
+    Tape<double> fresh;
+    Tensor64 a_fresh, unused_fresh;
+    step(fresh, seed, &a_fresh, &unused_fresh);
+    CHECK(a_grad.identical(a_fresh));
+    CHECK(dx_reused.identical(dx));
+    CHECK(dw_reused.identical(dw));
+    CHECK(unused_grad.identical(Tensor64(Shape{4, 3})));
+  }
+  // Both contributions reached a: d/da [relu(a) + (a w)^2] = [a > 0] + 2 (a w) w^T.
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 3; ++c) {
+      double aw2 = 0;
+      for (int j = 0; j < 2; ++j) {
+        double aw = 0;
+        for (int q = 0; q < 3; ++q) aw += std::tanh(x.at(r, q)) * w.at(q, j);
+        aw2 += 2 * aw * w.at(c, j);
+      }
+      CHECK(a_grad.at(r, c) == doctest::Approx((std::tanh(x.at(r, c)) > 0) + aw2));
+    }
+}
+
 TEST_CASE("clear keeps node buffers so a repeated forward reuses the same storage") {
   Tape<float> t;
   Tensor x(Shape{8, 8}, 0.5f);
