@@ -61,7 +61,7 @@ void Tape<T>::backward(Var out, const TensorT<T>& seed) {
                                                         " differs from the output's " +
                                                         value(out).shape().str());
   zero_grads(out);
-  grad(out).array() += seed.array();
+  accumulate(out, seed.array());
   sweep(out.id);
 }
 
