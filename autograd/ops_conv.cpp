@@ -70,11 +70,6 @@ void for_each_chunk(const ConvGeom& g, F&& f) {
   for_each_block(g.chunks(), [&](int b) { f(b * per, std::min(g.n, (b + 1) * per)); });
 }
 
-template <typename T>
-Eigen::Map<const MatrixRM<T>> cmap(const T* data, int64_t rows, int64_t cols) {
-  return Eigen::Map<const MatrixRM<T>>(data, rows, cols);
-}
-
 #if ORTHORL_CONV_DIRECT
 
 constexpr int kLanes = 8;  // floats of an AVX2 vector: the pixels of one output row

@@ -5,16 +5,6 @@
 
 namespace orthorl::autograd {
 
-namespace {
-
-// A (rows, cols) row-major view of contiguous storage.
-template <typename T>
-Eigen::Map<const MatrixRM<T>> cmap(const T* data, int64_t rows, int64_t cols) {
-  return Eigen::Map<const MatrixRM<T>>(data, rows, cols);
-}
-
-}  // namespace
-
 // y = op(a) op(b);  d op(a) += dy op(b)^T,  d op(b) += op(a)^T dy
 template <typename T>
 Var matmul(Tape<T>& t, Var a, Var b, bool transpose_a, bool transpose_b) {

@@ -85,6 +85,12 @@ struct GemmEpilogue {
   bool relu = false;
 };
 
+// A (rows, cols) row-major view of contiguous storage, as gemm takes its operands.
+template <typename T>
+Eigen::Map<const MatrixRM<T>> cmap(const T* data, int64_t rows, int64_t cols) {
+  return Eigen::Map<const MatrixRM<T>>(data, rows, cols);
+}
+
 // C (M, N) = f(op(A) op(B)), or C = f(C + op(A) op(B)) when accumulate, f the epilogue.
 // The maps must not overlap C.
 template <typename T>
