@@ -334,7 +334,7 @@ template <typename T>
 Var add_scalar(Tape<T>& t, Var x, double c) {
   Node<T>& n = push_unary(t, "add_scalar", x);
   n.value.array() = t.value(x).array() + T(c);
-  n.backward = [](Tape<T>& t, Node<T>& n) { t.accumulate({n.in[0]}, n.grad.array()); };
+  n.backward = [](Tape<T>& t, Node<T>& n) { t.grad({n.in[0]}).array() += n.grad.array(); };
   return Var{t.size() - 1};
 }
 
@@ -344,7 +344,9 @@ Var mul_scalar(Tape<T>& t, Var x, double c) {
   Node<T>& n = push_unary(t, "mul_scalar", x);
   n.f[0] = c;
   n.value.array() = t.value(x).array() * T(c);
-  n.backward = [](Tape<T>& t, Node<T>& n) { t.accumulate({n.in[0]}, n.grad.array() * T(n.f[0])); };
+  n.backward = [](Tape<T>& t, Node<T>& n) {
+    t.grad({n.in[0]}).array() += n.grad.array() * T(n.f[0]);
+  };
   return Var{t.size() - 1};
 }
 
@@ -354,7 +356,7 @@ Var relu(Tape<T>& t, Var x) {
   Node<T>& n = push_unary(t, "relu", x);
   n.value.array() = t.value(x).array().max(T(0));
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    t.accumulate({n.in[0]}, (n.value.array() > T(0)).select(n.grad.array(), T(0)));
+    t.grad({n.in[0]}).array() += (n.value.array() > T(0)).select(n.grad.array(), T(0));
   };
   return Var{t.size() - 1};
 }
@@ -365,7 +367,7 @@ Var tanh(Tape<T>& t, Var x) {
   Node<T>& n = push_unary(t, "tanh", x);
   n.value.array() = t.value(x).array().tanh();
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    t.accumulate({n.in[0]}, n.grad.array() * (T(1) - n.value.array().square()));
+    t.grad({n.in[0]}).array() += n.grad.array() * (T(1) - n.value.array().square());
   };
   return Var{t.size() - 1};
 }
@@ -376,7 +378,7 @@ Var exp(Tape<T>& t, Var x) {
   Node<T>& n = push_unary(t, "exp", x);
   n.value.array() = t.value(x).array().exp();
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    t.accumulate({n.in[0]}, n.grad.array() * n.value.array());
+    t.grad({n.in[0]}).array() += n.grad.array() * n.value.array();
   };
   return Var{t.size() - 1};
 }
@@ -387,7 +389,7 @@ Var log(Tape<T>& t, Var x) {
   Node<T>& n = push_unary(t, "log", x);
   n.value.array() = t.value(x).array().log();
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    t.accumulate({n.in[0]}, n.grad.array() / t.value({n.in[0]}).array());
+    t.grad({n.in[0]}).array() += n.grad.array() / t.value({n.in[0]}).array();
   };
   return Var{t.size() - 1};
 }
@@ -398,7 +400,7 @@ Var square(Tape<T>& t, Var x) {
   Node<T>& n = push_unary(t, "square", x);
   n.value.array() = t.value(x).array().square();
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    t.accumulate({n.in[0]}, T(2) * t.value({n.in[0]}).array() * n.grad.array());
+    t.grad({n.in[0]}).array() += T(2) * t.value({n.in[0]}).array() * n.grad.array();
   };
   return Var{t.size() - 1};
 }
@@ -409,7 +411,7 @@ Var sqrt(Tape<T>& t, Var x) {
   Node<T>& n = push_unary(t, "sqrt", x);
   n.value.array() = t.value(x).array().sqrt();
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    t.accumulate({n.in[0]}, n.grad.array() / (T(2) * n.value.array()));
+    t.grad({n.in[0]}).array() += n.grad.array() / (T(2) * n.value.array());
   };
   return Var{t.size() - 1};
 }
@@ -420,7 +422,7 @@ Var abs(Tape<T>& t, Var x) {
   Node<T>& n = push_unary(t, "abs", x);
   n.value.array() = t.value(x).array().abs();
   n.backward = [](Tape<T>& t, Node<T>& n) {
-    t.accumulate({n.in[0]}, n.grad.array() * t.value({n.in[0]}).array().sign());
+    t.grad({n.in[0]}).array() += n.grad.array() * t.value({n.in[0]}).array().sign();
   };
   return Var{t.size() - 1};
 }
@@ -434,7 +436,7 @@ Var clamp(Tape<T>& t, Var x, double lo, double hi) {
   n.value.array() = t.value(x).array().max(T(lo)).min(T(hi));
   n.backward = [](Tape<T>& t, Node<T>& n) {
     const auto xa = t.value({n.in[0]}).array();
-    t.accumulate({n.in[0]}, (xa >= T(n.f[0]) && xa <= T(n.f[1])).select(n.grad.array(), T(0)));
+    t.grad({n.in[0]}).array() += (xa >= T(n.f[0]) && xa <= T(n.f[1])).select(n.grad.array(), T(0));
   };
   return Var{t.size() - 1};
 }

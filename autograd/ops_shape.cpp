@@ -42,7 +42,7 @@ Var reshape(Tape<T>& t, Var x, const Shape& s) {
   Node<T>& n = t.push("reshape", {x});
   n.value.resize(s);
   n.value.array() = v.array();
-  n.backward = [](Tape<T>& t, Node<T>& n) { t.accumulate({n.in[0]}, n.grad.array()); };
+  n.backward = [](Tape<T>& t, Node<T>& n) { t.grad({n.in[0]}).array() += n.grad.array(); };
   return Var{t.size() - 1};
 }
 

@@ -61,7 +61,12 @@ void Tape<T>::backward(Var out, const TensorT<T>& seed) {
                                                         " differs from the output's " +
                                                         value(out).shape().str());
   zero_grads(out);
-  accumulate(out, seed.array());
+  bool write = false;
+  auto g = grad_to_write(out, write).array();  // the seed is the first contribution
+  if (write)
+    g = seed.array();
+  else
+    g += seed.array();
   sweep(out.id);
 }
 

@@ -79,25 +79,16 @@ class Tape {
     }
     return n.grad;
   }
-  // For a backward that can write its contribution to dL/dv instead of adding it: the buffer,
-  // and write = true when nothing has reached it yet, in which case the op must write every
-  // element (the buffer then holds stale values, not zeros). Writing spares backward() a pass
-  // that zeroes the buffer and the op a read of it: the large activations' gradients.
+  // For a backward that can write its contribution to dL/dv instead of adding it (a product
+  // with GEMM's accumulate flag): the buffer, and write = true when nothing has reached it yet,
+  // in which case the op must write every element (the buffer then holds stale values, not
+  // zeros). Writing spares backward() a pass that zeroes the buffer and the op a read of it: the
+  // large activations' gradients. Every other op adds with += into grad().
   TensorT<T>& grad_to_write(Var v, bool& write) {
     Node<T>& n = node(v);
     write = !n.ext_grad && n.grad_unreached;
     n.grad_unreached = false;
     return n.ext_grad ? *n.ext_grad : n.grad;
-  }
-  // dL/dv += e, for an Eigen array expression e of v's size; written when nothing reached dL/dv.
-  template <typename E>
-  void accumulate(Var v, const E& e) {
-    bool write = false;
-    auto g = grad_to_write(v, write).array();
-    if (write)
-      g = e;
-    else
-      g += e;
   }
   bool requires_grad(Var v) const { return node(v).requires_grad; }
   Node<T>& node(Var v) { return nodes_[check_id(v)]; }
