@@ -32,7 +32,8 @@ TEST_CASE("fused layer_norm equals the composed version") {
   CHECK((t.value(fused).array() - t.value(composed).array()).abs().maxCoeff() < 1e-12);
 }
 
-TEST_CASE("conv2d gradient matches finite differences with stride and padding") {
+TEST_CASE(
+    "conv2d gradient matches finite differences with stride and padding, with and without relu") {
   struct Case {
     int n, c, h, w, o, k, stride, pad;
   };
@@ -44,8 +45,12 @@ TEST_CASE("conv2d gradient matches finite differences with stride and padding") 
     const auto w = random_tensor(Shape{c.o, c.c, c.k, c.k}, 52);
     const auto b = random_tensor(Shape{c.o}, 53);
     const int s = c.stride, p = c.pad;
-    check_gradient([s, p](T64& t, const V& v) { return conv2d(t, v[0], v[1], v[2], s, p); },
-                   {x, w, b});
+    for (bool relu : {false, true}) {
+      CAPTURE(relu);
+      check_gradient(
+          [s, p, relu](T64& t, const V& v) { return conv2d(t, v[0], v[1], v[2], s, p, relu); },
+          {x, w, b});
+    }
   }
 }
 
