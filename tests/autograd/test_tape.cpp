@@ -52,10 +52,14 @@ TEST_CASE("running backward twice on the same tape gives identical bits") {
 }
 
 TEST_CASE("a reused gradient buffer is written by its first contribution, never read stale") {
-  // backward() does not zero intermediate gradients: the first contribution writes (relu, a
-  // matmul's dx), the others add, and a node nothing reached reads as zero. Each step on a
-  // reused tape, whose buffers hold the last step's gradients, must equal a fresh tape's.
+  // backward() does not zero intermediate gradients: a product that reaches one first writes
+  // it, every other contribution adds (relu through grad(), which zeroes it first when nothing
+  // reached it, or a product that comes second), and a node nothing reached reads as zero. Each
+  // step on a reused tape, whose buffers hold the last step's gradients, must equal a fresh
+  // tape's, with the product reaching a's gradient first and second (the op pushed last is the
+  // sweep's first).
   Tensor64 x(Shape{4, 3}), w(Shape{3, 2}, 0.5), dx(Shape{4, 3}), dw(Shape{3, 2});
+  bool product_first = true;
   auto step = [&](Tape<double>& t, unsigned seed, Tensor64* a_grad, Tensor64* unused_grad) {
     Rng r(seed);
     for (int64_t i = 0; i < x.numel(); ++i) x[i] = r.normal();
@@ -63,37 +67,43 @@ TEST_CASE("a reused gradient buffer is written by its first contribution, never 
     dw.zero();
     Var a = tanh(t, t.leaf(x, &dx));
     Var unused = exp(t, a);  // requires grad, but the loss does not use it
-    Var loss = add(t, sum(t, relu(t, a)), sum(t, square(t, matmul(t, a, t.leaf(w, &dw)))));
-    t.backward(loss);
+    auto product_term = [&] { return sum(t, square(t, matmul(t, a, t.leaf(w, &dw)))); };
+    Var first = product_first ? sum(t, relu(t, a)) : product_term();
+    Var second = product_first ? product_term() : sum(t, relu(t, a));
+    t.backward(add(t, first, second));
     *a_grad = t.grad(a);
     *unused_grad = t.grad(unused);
   };
-  Tape<double> reused;
-  Tensor64 a_grad, unused_grad;
-  step(reused, 81, &a_grad, &unused_grad);
-  for (unsigned seed : {82u, 83u}) {
-    reused.clear();
-    step(reused, seed, &a_grad, &unused_grad);
-    const Tensor64 dx_reused = dx, dw_reused = dw;
-    Tape<double> fresh;
-    Tensor64 a_fresh, unused_fresh;
-    step(fresh, seed, &a_fresh, &unused_fresh);
-    CHECK(a_grad.identical(a_fresh));
-    CHECK(dx_reused.identical(dx));
-    CHECK(dw_reused.identical(dw));
-    CHECK(unused_grad.identical(Tensor64(Shape{4, 3})));
-  }
-  // Both contributions reached a: d/da [relu(a) + (a w)^2] = [a > 0] + 2 (a w) w^T.
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 3; ++c) {
-      double aw2 = 0;
-      for (int j = 0; j < 2; ++j) {
-        double aw = 0;
-        for (int q = 0; q < 3; ++q) aw += std::tanh(x.at(r, q)) * w.at(q, j);
-        aw2 += 2 * aw * w.at(c, j);
-      }
-      CHECK(a_grad.at(r, c) == doctest::Approx((std::tanh(x.at(r, c)) > 0) + aw2));
+  for (bool order : {true, false}) {
+    product_first = order;
+    CAPTURE(product_first);
+    Tape<double> reused;
+    Tensor64 a_grad, unused_grad;
+    step(reused, 81, &a_grad, &unused_grad);
+    for (unsigned seed : {82u, 83u}) {
+      reused.clear();
+      step(reused, seed, &a_grad, &unused_grad);
+      const Tensor64 dx_reused = dx, dw_reused = dw;
+      Tape<double> fresh;
+      Tensor64 a_fresh, unused_fresh;
+      step(fresh, seed, &a_fresh, &unused_fresh);
+      CHECK(a_grad.identical(a_fresh));
+      CHECK(dx_reused.identical(dx));
+      CHECK(dw_reused.identical(dw));
+      CHECK(unused_grad.identical(Tensor64(Shape{4, 3})));
     }
+    // Both contributions reached a: d/da [relu(a) + (a w)^2] = [a > 0] + 2 (a w) w^T.
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 3; ++c) {
+        double aw2 = 0;
+        for (int j = 0; j < 2; ++j) {
+          double aw = 0;
+          for (int q = 0; q < 3; ++q) aw += std::tanh(x.at(r, q)) * w.at(q, j);
+          aw2 += 2 * aw * w.at(c, j);
+        }
+        CHECK(a_grad.at(r, c) == doctest::Approx((std::tanh(x.at(r, c)) > 0) + aw2));
+      }
+  }
 }
 
 TEST_CASE("clear keeps node buffers so a repeated forward reuses the same storage") {
