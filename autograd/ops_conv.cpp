@@ -96,6 +96,11 @@ void for_each_filter_block(int begin, int end, F&& f) {
 }
 
 #if ORTHORL_CONV_DIRECT512
+// Lanes 0-7 from lo, 8-15 from hi: the rows of two filters in one vector.
+__m512 halves(__m256 lo, __m256 hi) {
+  return _mm512_insertf32x8(_mm512_castps256_ps512(lo), hi, 1);
+}
+
 constexpr int kPairs = 4;    // filter pairs per forward block (8 filters)
 constexpr int kRows512 = 4;  // output rows per forward block: 16 accumulators, 4 + 4 loads a tap
 constexpr int kDwPairs = 2;  // filter pairs per dW block (4 filters)
@@ -164,8 +169,7 @@ void direct_forward512(const ConvGeom& g, const float* xs, const float* pairs, c
   const float* wb = pairs + int64_t(o0 / 2) * kk * 2 * kLanes;
   __m512 acc[RB][kPairs];
   for (int q = 0; q < kPairs; ++q) {
-    const __m512 b = _mm512_insertf32x8(_mm512_set1_ps(bias[o0 + 2 * q]),
-                                        _mm256_set1_ps(bias[o0 + 2 * q + 1]), 1);
+    const __m512 b = halves(_mm256_set1_ps(bias[o0 + 2 * q]), _mm256_set1_ps(bias[o0 + 2 * q + 1]));
     for (int r = 0; r < RB; ++r) acc[r][q] = b;
   }
   const float* x0 = xs + oy * g.w;
@@ -261,17 +265,16 @@ void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* y, c
   __m512 acc[kDwPairs][kTaps512];
   for (int q = 0; q < kDwPairs; ++q)
     for (int t = 0; t < kTaps512; ++t)
-      acc[q][t] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(lane(o0 + 2 * q, t))),
-                                     _mm256_loadu_ps(lane(o0 + 2 * q + 1, t)), 1);
+      acc[q][t] =
+          halves(_mm256_loadu_ps(lane(o0 + 2 * q, t)), _mm256_loadu_ps(lane(o0 + 2 * q + 1, t)));
   for (int s = 0; s < count; ++s) {
     const int64_t e0 = int64_t(s) * op + o0 * g.oh * kLanes;
     const float* xs = x + int64_t(s) * chw;
     for (int oy = 0; oy < g.oh; ++oy) {
       __m512 d[kDwPairs];
       for (int q = 0; q < kDwPairs; ++q)
-        d[q] = _mm512_insertf32x8(
-            _mm512_castps256_ps512(load_dy(dy, y, e0 + (2 * q * g.oh + oy) * kLanes)),
-            load_dy(dy, y, e0 + ((2 * q + 1) * g.oh + oy) * kLanes), 1);
+        d[q] = halves(load_dy(dy, y, e0 + (2 * q * g.oh + oy) * kLanes),
+                      load_dy(dy, y, e0 + ((2 * q + 1) * g.oh + oy) * kLanes));
       for (int t = 0; t < kTaps512; ++t) {
         const __m512 xv = _mm512_broadcast_f32x8(_mm256_loadu_ps(xs + tap_at[t0 + t] + oy * g.w));
         for (int q = 0; q < kDwPairs; ++q) acc[q][t] = _mm512_fmadd_ps(d[q], xv, acc[q][t]);
@@ -284,19 +287,95 @@ void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* y, c
       _mm256_storeu_ps(lane(o0 + 2 * q + 1, t), _mm512_extractf32x8_ps(acc[q][t], 1));
     }
 }
+
+// The taps of one channel of a 3 x 3 kernel: a dW block of direct_weight_grad512's shape.
+constexpr int kSide3 = 3;
+bool rows3_fit(const ConvGeom& g) { return g.kh == kSide3 && g.kw == kSide3 && g.oh >= 2; }
+
+// dW lanes as direct_weight_grad512, for the kDwPairs filter pairs from o0 at the 9 taps of
+// channel ch of a 3 x 3 kernel, walking the input rows instead of the output rows: row r of x at
+// offset kx serves tap (ky, kx) of output row r - ky, so it is loaded once, not once per tap it
+// serves, and the dy of the last three output rows stays in registers. Each lane still adds its
+// samples, then its output rows, in order. With Bias, the pairs' dbias lanes add the same dy.
+template <bool Bias>
+void direct_weight_grad3x3(const ConvGeom& g, const float* dy, const float* y, const float* x,
+                           int count, int o0, int ch, float* lanes) {
+  constexpr int kT = kSide3 * kSide3;
+  const int kk = g.k(), chw = g.c * g.h * g.w, op = g.o * g.p();
+  auto lane = [&](int f, int t) { return lanes + (int64_t(f) * kk + ch * kT + t) * kLanes; };
+  auto bias_lane = [&](int f) { return lanes + (int64_t(g.o) * kk + f) * kLanes; };
+  __m512 acc[kDwPairs][kT], bias_acc[kDwPairs];
+  for (int q = 0; q < kDwPairs; ++q) {
+    for (int t = 0; t < kT; ++t)
+      acc[q][t] =
+          halves(_mm256_loadu_ps(lane(o0 + 2 * q, t)), _mm256_loadu_ps(lane(o0 + 2 * q + 1, t)));
+    if (Bias)
+      bias_acc[q] = halves(_mm256_loadu_ps(bias_lane(o0 + 2 * q)),
+                           _mm256_loadu_ps(bias_lane(o0 + 2 * q + 1)));
+  }
+  __m512 d[kSide3][kDwPairs] = {};  // d[ky]: the pairs' dy at output row r - ky
+  for (int s = 0; s < count; ++s) {
+    const int64_t e0 = int64_t(s) * op + o0 * g.oh * kLanes;
+    const float* xc = x + int64_t(s) * chw + ch * g.h * g.w;
+    // Input row r, where the taps ky in [ky0, ky1] have an output row; ky0 = 0: row r's dy enters
+    // the window.
+    auto row = [&](auto ky0, auto ky1, int r) {
+      for (int q = 0; q < kDwPairs; ++q) {
+        d[2][q] = d[1][q];
+        d[1][q] = d[0][q];
+      }
+      if constexpr (ky0() == 0) {
+        for (int q = 0; q < kDwPairs; ++q) {
+          const int64_t e = e0 + (2 * q * g.oh + r) * kLanes;
+          d[0][q] = halves(load_dy(dy, y, e), load_dy(dy, y, e + g.oh * kLanes));
+          if (Bias) bias_acc[q] = _mm512_add_ps(bias_acc[q], d[0][q]);
+        }
+      }
+      for (int kx = 0; kx < kSide3; ++kx) {
+        const __m512 xv = _mm512_broadcast_f32x8(_mm256_loadu_ps(xc + r * g.w + kx));
+        for (int ky = ky0(); ky <= ky1(); ++ky)
+          for (int q = 0; q < kDwPairs; ++q)
+            acc[q][ky * kSide3 + kx] = _mm512_fmadd_ps(d[ky][q], xv, acc[q][ky * kSide3 + kx]);
+      }
+    };
+    row(Const<0>{}, Const<0>{}, 0);
+    row(Const<0>{}, Const<1>{}, 1);
+    for (int r = 2; r < g.oh; ++r) row(Const<0>{}, Const<2>{}, r);
+    row(Const<1>{}, Const<2>{}, g.oh);
+    row(Const<2>{}, Const<2>{}, g.oh + 1);
+  }
+  for (int q = 0; q < kDwPairs; ++q) {
+    for (int t = 0; t < kT; ++t) {
+      _mm256_storeu_ps(lane(o0 + 2 * q, t), _mm512_extractf32x8_ps(acc[q][t], 0));
+      _mm256_storeu_ps(lane(o0 + 2 * q + 1, t), _mm512_extractf32x8_ps(acc[q][t], 1));
+    }
+    if (Bias) {
+      _mm256_storeu_ps(bias_lane(o0 + 2 * q), _mm512_extractf32x8_ps(bias_acc[q], 0));
+      _mm256_storeu_ps(bias_lane(o0 + 2 * q + 1), _mm512_extractf32x8_ps(bias_acc[q], 1));
+    }
+  }
+}
 #endif
 
-// dW lanes of up to kGroup consecutive samples: on AVX-512 the blocks of 2 kDwPairs filters x
-// kTaps512 taps, their remaining taps on AVX2; then blocks of kDwFb filters x kTaps taps, the
-// remaining taps one at a time, then the last filter if O is odd.
-void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* y, const float* x,
-                              const int* tap_at, int count, float* lanes) {
+// dW lanes of up to kGroup consecutive samples: on AVX-512 the blocks of 2 kDwPairs filters,
+// by channel for a 3 x 3 kernel (with bias, their dbias lanes too), else by kTaps512 taps and
+// their remaining taps on AVX2; then blocks of kDwFb filters x kTaps taps, the remaining taps
+// one at a time, then the last filter if O is odd. Returns the filters whose dbias it summed.
+int direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* y, const float* x,
+                             const int* tap_at, int count, bool bias, float* lanes) {
   const int kk = g.k(), tb_end = kk / kTaps * kTaps;
-  int o_begin = 0;
+  int o_begin = 0, biased = 0;
 #if ORTHORL_CONV_DIRECT512
   o_begin = dw512_filters(g);
   const int t512_end = kk / kTaps512 * kTaps512;
   for (int o0 = 0; o0 < o_begin; o0 += 2 * kDwPairs) {
+    if (rows3_fit(g)) {
+      if (bias) direct_weight_grad3x3<true>(g, dy, y, x, count, o0, 0, lanes);
+      for (int ch = bias ? 1 : 0; ch < g.c; ++ch)
+        direct_weight_grad3x3<false>(g, dy, y, x, count, o0, ch, lanes);
+      biased = bias ? o_begin : 0;
+      continue;
+    }
     for (int t0 = 0; t0 < t512_end; t0 += kTaps512)
       direct_weight_grad512(g, dy, y, x, tap_at, count, o0, t0, lanes);
     for (int t0 = t512_end; t0 < kk; ++t0)
@@ -314,6 +393,7 @@ void direct_weight_grad_group(const ConvGeom& g, const float* dy, const float* y
   for (int o0 = fb_end; o0 < g.o; ++o0)
     for (int t0 = 0; t0 < kk; ++t0)
       direct_weight_grad<1, 1>(g, dy, y, x, tap_at, count, o0, t0, lanes);
+  return biased;
 }
 
 // The sum of a vector's 8 lanes, in lane order.
@@ -339,12 +419,13 @@ void direct_backward(Tape<float>& t, Node<float>& n) {
   const float* y = n.i[6] ? n.value.data() : nullptr;  // relu: dy masks by y
   for_each_chunk(g, [&](int s0, int s1) {
     float* lanes = n.scratch.data() + (s0 / g.chunk_samples()) * per_chunk;
+    int biased = 0;  // the filters whose dbias came with dW
     for (int s = s0; dw_wanted && s < s1; s += kGroup)
-      direct_weight_grad_group(g, n.grad.data() + int64_t(s) * op, y ? y + int64_t(s) * op : y,
-                               v.data() + int64_t(s) * chw, tap_at, std::min(kGroup, s1 - s),
-                               lanes);
+      biased = direct_weight_grad_group(g, n.grad.data() + int64_t(s) * op,
+                                        y ? y + int64_t(s) * op : y, v.data() + int64_t(s) * chw,
+                                        tap_at, std::min(kGroup, s1 - s), db_wanted, lanes);
     for (int s = s0; s < s1; ++s) {
-      for (int f = 0; db_wanted && f < g.o; ++f) {
+      for (int f = biased; db_wanted && f < g.o; ++f) {
         __m256 acc = _mm256_loadu_ps(lanes + (ok + f) * kLanes);
         for (int oy = 0; oy < g.oh; ++oy)
           acc = _mm256_add_ps(
