@@ -80,7 +80,7 @@ constexpr int kFb = 4;     // filters per register block, forward and dW
 constexpr int kRows = 2;   // output rows per forward block: 8 accumulators, 4 + 2 loads a tap
 constexpr int kDwFb = 2;   // filters per dW block
 constexpr int kTaps = 6;   // taps per dW block: 12 accumulators, 2 + 6 loads a row
-constexpr int kGroup = 4;  // samples a dW block runs over before its accumulators go back
+constexpr int kGroup = 32;  // samples a dW block runs over before its accumulators go back
 
 template <int V>
 using Const = std::integral_constant<int, V>;
