@@ -1,13 +1,16 @@
 // Shape ops: reshape, flatten, permute, concat, row slices, per-row gather, stop_gradient.
 // Shapes: N = rows (batch), A, B = column counts; H, W, C = image height, width, channels.
 #include "autograd/ops.hpp"
+#include "tensor/gemm.hpp"
 
 namespace orthorl::autograd {
 
 namespace {
 
-// Calls f(iy, ix) for every element of y = permute(x, perm), in y's order, with the element of
-// x it copies: y's axis k is x's axis perm[k]. Axes are padded in front to rank 4.
+// Calls f(iy, ix) for every element of y = permute(x, perm), with the element of x it copies:
+// y's axis k is x's axis perm[k]. Axes are padded in front to rank 4. Blocks of y's first axis
+// run on up to gemm_threads() threads, each in y's order: they hold disjoint elements of y and,
+// perm being one-to-one, of x.
 template <typename F>
 void for_each_permuted(const Shape& xs, const std::array<int, 8>& perm, F&& f) {
   std::array<int64_t, 4> xstride{};
@@ -22,13 +25,17 @@ void for_each_permuted(const Shape& xs, const std::array<int, 8>& perm, F&& f) {
     e[pad + k] = xs[perm[k]];
     st[pad + k] = xstride[perm[k]];
   }
-  int64_t iy = 0;
-  for (int i0 = 0; i0 < e[0]; ++i0)
-    for (int i1 = 0; i1 < e[1]; ++i1)
-      for (int i2 = 0; i2 < e[2]; ++i2) {
-        const int64_t base = i0 * st[0] + i1 * st[1] + i2 * st[2];
-        for (int i3 = 0; i3 < e[3]; ++i3, ++iy) f(iy, base + i3 * st[3]);
-      }
+  const int blocks = int(std::min<int64_t>(e[0], stream_blocks(xs.numel())));
+  const int span = (e[0] + blocks - 1) / blocks;
+  for_each_block(blocks, [&](int b) {
+    int64_t iy = int64_t(b) * span * e[1] * e[2] * e[3];
+    for (int i0 = b * span; i0 < std::min(e[0], (b + 1) * span); ++i0)
+      for (int i1 = 0; i1 < e[1]; ++i1)
+        for (int i2 = 0; i2 < e[2]; ++i2) {
+          const int64_t base = i0 * st[0] + i1 * st[1] + i2 * st[2];
+          for (int i3 = 0; i3 < e[3]; ++i3, ++iy) f(iy, base + i3 * st[3]);
+        }
+  });
 }
 
 }  // namespace

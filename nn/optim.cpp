@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tensor/archive.hpp"
+#include "tensor/gemm.hpp"
 
 namespace orthorl::nn {
 
@@ -82,27 +83,32 @@ void AdamT<T>::step(double grad_scale) {
   // over the parameter-sized arrays instead of one per statement. Every statement is
   // element-wise and a strip starts at a multiple of 8 elements of 64-byte aligned storage, so
   // each element goes through the same vector or scalar arithmetic as in one whole-array pass.
+  // A large parameter's strips are cut into blocks that run on up to gemm_threads() threads.
   constexpr int64_t kStrip = 1024;
   for (size_t i = 0; i < params.size(); ++i) {
-    const int64_t n = params[i]->grad.numel();
-    for (int64_t s = 0; s < n; s += kStrip) {
-      const int64_t len = std::min(kStrip, n - s);
-      auto g = params[i]->grad.array().segment(s, len);
-      auto w = params[i]->value.array().segment(s, len);
-      auto mi = m[i].array().segment(s, len);
-      auto vi = v[i].array().segment(s, len);
-      if (grad_scale != 1.0) g *= scale;  // the global-norm clip, in place as clip_grad_norm's
-      // Moments.
-      mi = b1 * mi + (T(1) - b1) * g;
-      vi = b2 * vi + (T(1) - b2) * g.square();
-      if (adaptive)
-        // Adam: theta -= (lr / bc1) m / (sqrt(v) / sqrt(bc2) + eps);
-        // RAdam: theta -= lr r_t m_hat / (sqrt(v_hat) + eps), the same with lr r_t.
-        w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
-      else
-        // RAdam before rectification: theta -= lr m_hat
-        w -= step_size * mi;
-    }
+    const int64_t n = params[i]->grad.numel(), strips = (n + kStrip - 1) / kStrip;
+    const int blocks = int(std::min<int64_t>(strips, stream_blocks(n)));
+    const int64_t span = (strips + blocks - 1) / blocks * kStrip;  // elements a block
+    for_each_block(blocks, [&](int b) {
+      for (int64_t s = b * span; s < std::min(n, (b + 1) * span); s += kStrip) {
+        const int64_t len = std::min(kStrip, n - s);
+        auto g = params[i]->grad.array().segment(s, len);
+        auto w = params[i]->value.array().segment(s, len);
+        auto mi = m[i].array().segment(s, len);
+        auto vi = v[i].array().segment(s, len);
+        if (grad_scale != 1.0) g *= scale;  // the global-norm clip, in place as clip_grad_norm's
+        // Moments.
+        mi = b1 * mi + (T(1) - b1) * g;
+        vi = b2 * vi + (T(1) - b2) * g.square();
+        if (adaptive)
+          // Adam: theta -= (lr / bc1) m / (sqrt(v) / sqrt(bc2) + eps);
+          // RAdam: theta -= lr r_t m_hat / (sqrt(v_hat) + eps), the same with lr r_t.
+          w -= step_size * mi / (vi.sqrt() / sqrt_bc2 + eps);
+        else
+          // RAdam before rectification: theta -= lr m_hat
+          w -= step_size * mi;
+      }
+    });
   }
 }
 

@@ -364,6 +364,11 @@ int gemm_blocks(int64_t macs) {
   return int(std::min<int64_t>(kGemmMaxBlocks, macs / (kGemmSplitMacs / 2)));
 }
 
+int stream_blocks(int64_t elements) {
+  if (elements < kStreamSplitElements) return 1;
+  return int(std::min<int64_t>(kGemmMaxBlocks, elements / (kStreamSplitElements / 2)));
+}
+
 int gemm_row_blocks(int m, int n, int k) {
   return std::max(1, std::min(gemm_blocks(int64_t(m) * n * k), m / kGemmMinBlockRows));
 }

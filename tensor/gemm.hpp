@@ -63,6 +63,11 @@ inline constexpr int kGemmMaxBlocks = 4;
 inline constexpr int kGemmMinBlockRows = 8;
 int gemm_blocks(int64_t macs);
 int gemm_row_blocks(int m, int n, int k);
+// A pass over E elements with no product in it (a copy, an element-wise update) is cut into
+// stream_blocks(E) blocks: 1 below kStreamSplitElements, else one per kStreamSplitElements / 2,
+// at most kGemmMaxBlocks.
+inline constexpr int64_t kStreamSplitElements = int64_t(1) << 17;
+int stream_blocks(int64_t elements);
 
 // Runs f(b) for b = 0 .. blocks - 1, on up to gemm_threads() threads. The blocks must write
 // disjoint memory; what each computes must not depend on which thread runs it.

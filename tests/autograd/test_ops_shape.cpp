@@ -1,5 +1,6 @@
 #include "autograd/ops.hpp"
 #include "grad_helpers.hpp"
+#include "tensor/gemm.hpp"
 
 using namespace orthorl;
 using namespace orthorl::autograd;
@@ -60,6 +61,36 @@ TEST_CASE("permute turns HWC observations into the CHW layout conv2d takes") {
       for (int b = 0; b < h; ++b)
         for (int d = 0; d < w; ++d)
           CHECK(y[((a * c + e) * h + b) * w + d] == 1000 * a + 100 * b + 10 * d + e);
+}
+
+TEST_CASE("permute of a batch it cuts into blocks is the same copy at 1 and 2 threads") {
+  // (N, H, W, C) -> (N, C, H, W) past kStreamSplitElements, forward and backward (dx gets dy
+  // moved back, added to what dx held).
+  const int n = 401, h = 10, w = 10, c = 4;
+  REQUIRE(stream_blocks(int64_t(n) * h * w * c) > 1);
+  Rng rng(8);
+  Tensor x(Shape{n, h, w, c}), dy(Shape{n, c, h, w}), dx0(x.shape());
+  for (Tensor* v : {&x, &dy, &dx0})
+    for (int64_t i = 0; i < v->numel(); ++i) (*v)[i] = float(rng.uniform(-1, 1));
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    const GemmThreadsScope scope(threads);
+    Tensor dx = dx0;
+    Tape<float> t;
+    Var y = permute(t, t.leaf(x, &dx), {0, 3, 1, 2});
+    t.backward(y, dy);
+    int64_t wrong = 0;
+    for (int a = 0; a < n; ++a)
+      for (int e = 0; e < c; ++e)
+        for (int b = 0; b < h; ++b)
+          for (int d = 0; d < w; ++d) {
+            const int64_t iy = ((int64_t(a) * c + e) * h + b) * w + d;
+            const int64_t ix = ((int64_t(a) * h + b) * w + d) * c + e;
+            wrong += t.value(y)[iy] != x[ix];
+            wrong += dx[ix] != dx0[ix] + dy[iy];
+          }
+    CHECK(wrong == 0);
+  }
 }
 
 TEST_CASE("permute refuses axes that are not a permutation of the input's axes, naming them") {

@@ -2,6 +2,7 @@
 
 #include "module_grad.hpp"
 #include "nn/optim.hpp"
+#include "tensor/gemm.hpp"
 
 using namespace orthorl;
 using namespace orthorl::nn;
@@ -103,63 +104,68 @@ TEST_CASE(
 TEST_CASE("step_clipped is clip_grad_norm then one whole-array update, to the bit") {
   // The update walks each parameter in strips; every element must see the arithmetic of one
   // Eigen expression per statement over the whole array (the reference below), whatever its
-  // offset: sizes past one strip and not a multiple of 8. Clipping on (max 1) and off (max 1e9).
-  for (bool radam : {false, true})
-    for (double max_norm : {1.0, 1e9}) {
-      CAPTURE(radam);
-      CAPTURE(max_norm);
-      std::vector<ParamT<float>> ps;
-      for (int n : {2500, 7, 1024}) ps.emplace_back("p", Shape{n});
-      std::vector<ParamT<float>*> params;
-      for (auto& p : ps) params.push_back(&p);
-      std::vector<Tensor> w, m, v;  // the reference's weights and moments
-      Rng rng(5);
-      for (auto& p : ps) {
-        for (int64_t i = 0; i < p.value.numel(); ++i) p.value[i] = float(rng.normal());
-        w.push_back(p.value);
-        m.emplace_back(p.value.shape());
-        v.emplace_back(p.value.shape());
-      }
-      const AdamConfig c{1e-3, 0.9, 0.999, 1e-5, radam};
-      Adam opt(params, c);
-      for (int t = 1; t <= 8; ++t) {  // RAdam: momentum steps, then rectified ones
-        std::vector<Tensor> g;
+  // offset: sizes past one strip and not a multiple of 8, and one past kStreamSplitElements,
+  // whose strips are cut into blocks, at 1 and 2 threads. Clipping on (max 1) and off (max 1e9).
+  REQUIRE(stream_blocks(300001) > 1);
+  for (int threads : {1, 2})
+    for (bool radam : {false, true})
+      for (double max_norm : {1.0, 1e9}) {
+        CAPTURE(threads);
+        CAPTURE(radam);
+        CAPTURE(max_norm);
+        const GemmThreadsScope scope(threads);
+        std::vector<ParamT<float>> ps;
+        for (int n : {2500, 7, 1024, 300001}) ps.emplace_back("p", Shape{n});
+        std::vector<ParamT<float>*> params;
+        for (auto& p : ps) params.push_back(&p);
+        std::vector<Tensor> w, m, v;  // the reference's weights and moments
+        Rng rng(5);
         for (auto& p : ps) {
-          for (int64_t i = 0; i < p.grad.numel(); ++i) p.grad[i] = float(0.1 * rng.normal());
-          g.push_back(p.grad);
+          for (int64_t i = 0; i < p.value.numel(); ++i) p.value[i] = float(rng.normal());
+          w.push_back(p.value);
+          m.emplace_back(p.value.shape());
+          v.emplace_back(p.value.shape());
         }
-        opt.step_clipped(max_norm);
-        // Reference: the clip, then Adam's statements each over a whole array.
-        std::vector<ParamT<float>> gs;
-        for (auto& gi : g) {
-          gs.emplace_back("g", gi.shape());
-          gs.back().grad = gi;
-        }
-        std::vector<ParamT<float>*> gp;
-        for (auto& x : gs) gp.push_back(&x);
-        clip_grad_norm(gp, max_norm);
-        const double bc1 = 1 - std::pow(c.beta1, t), bc2 = 1 - std::pow(c.beta2, t);
-        const double rho_inf = 2 / (1 - c.beta2) - 1;
-        const double rho_t = rho_inf - 2 * t * std::pow(c.beta2, t) / bc2;
-        const bool adaptive = !radam || rho_t >= c.radam_threshold;
-        const double rect = radam && adaptive ? std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf /
-                                                          ((rho_inf - 4) * (rho_inf - 2) * rho_t))
-                                              : 1.0;
-        const float b1 = float(c.beta1), b2 = float(c.beta2), eps = float(c.eps);
-        const float step = float(c.lr * rect / bc1), sqrt_bc2 = float(std::sqrt(bc2));
-        for (size_t i = 0; i < ps.size(); ++i) {
-          auto gi = gs[i].grad.array();
-          m[i].array() = b1 * m[i].array() + (1.0f - b1) * gi;
-          v[i].array() = b2 * v[i].array() + (1.0f - b2) * gi.square();
-          if (adaptive)
-            w[i].array() -= step * m[i].array() / (v[i].array().sqrt() / sqrt_bc2 + eps);
-          else
-            w[i].array() -= step * m[i].array();
-          CHECK(ps[i].grad.identical(gs[i].grad));  // the clipped gradient, as clip_grad_norm's
-          CHECK(ps[i].value.identical(w[i]));
+        const AdamConfig c{1e-3, 0.9, 0.999, 1e-5, radam};
+        Adam opt(params, c);
+        for (int t = 1; t <= 8; ++t) {  // RAdam: momentum steps, then rectified ones
+          std::vector<Tensor> g;
+          for (auto& p : ps) {
+            for (int64_t i = 0; i < p.grad.numel(); ++i) p.grad[i] = float(0.1 * rng.normal());
+            g.push_back(p.grad);
+          }
+          opt.step_clipped(max_norm);
+          // Reference: the clip, then Adam's statements each over a whole array.
+          std::vector<ParamT<float>> gs;
+          for (auto& gi : g) {
+            gs.emplace_back("g", gi.shape());
+            gs.back().grad = gi;
+          }
+          std::vector<ParamT<float>*> gp;
+          for (auto& x : gs) gp.push_back(&x);
+          clip_grad_norm(gp, max_norm);
+          const double bc1 = 1 - std::pow(c.beta1, t), bc2 = 1 - std::pow(c.beta2, t);
+          const double rho_inf = 2 / (1 - c.beta2) - 1;
+          const double rho_t = rho_inf - 2 * t * std::pow(c.beta2, t) / bc2;
+          const bool adaptive = !radam || rho_t >= c.radam_threshold;
+          const double rect = radam && adaptive ? std::sqrt((rho_t - 4) * (rho_t - 2) * rho_inf /
+                                                            ((rho_inf - 4) * (rho_inf - 2) * rho_t))
+                                                : 1.0;
+          const float b1 = float(c.beta1), b2 = float(c.beta2), eps = float(c.eps);
+          const float step = float(c.lr * rect / bc1), sqrt_bc2 = float(std::sqrt(bc2));
+          for (size_t i = 0; i < ps.size(); ++i) {
+            auto gi = gs[i].grad.array();
+            m[i].array() = b1 * m[i].array() + (1.0f - b1) * gi;
+            v[i].array() = b2 * v[i].array() + (1.0f - b2) * gi.square();
+            if (adaptive)
+              w[i].array() -= step * m[i].array() / (v[i].array().sqrt() / sqrt_bc2 + eps);
+            else
+              w[i].array() -= step * m[i].array();
+            CHECK(ps[i].grad.identical(gs[i].grad));  // the clipped gradient, as clip_grad_norm's
+            CHECK(ps[i].value.identical(w[i]));
+          }
         }
       }
-    }
 }
 
 TEST_CASE("SGD, the global-norm clip and the linear schedule follow their formulas") {
