@@ -288,7 +288,7 @@ void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* y, c
     }
 }
 
-// The taps of one channel of a 3 x 3 kernel: a dW block of direct_weight_grad512's shape.
+// A 3 x 3 kernel (the MinAtar encoder's) has its dW summed a channel, 9 taps, at a time.
 constexpr int kSide3 = 3;
 bool rows3_fit(const ConvGeom& g) { return g.kh == kSide3 && g.kw == kSide3 && g.oh >= 2; }
 

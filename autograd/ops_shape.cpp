@@ -25,7 +25,7 @@ void for_each_permuted(const Shape& xs, const std::array<int, 8>& perm, F&& f) {
     e[pad + k] = xs[perm[k]];
     st[pad + k] = xstride[perm[k]];
   }
-  const int blocks = int(std::min<int64_t>(e[0], stream_blocks(xs.numel())));
+  const int blocks = std::max(1, int(std::min<int64_t>(e[0], stream_blocks(xs.numel()))));
   const int span = (e[0] + blocks - 1) / blocks;
   for_each_block(blocks, [&](int b) {
     int64_t iy = int64_t(b) * span * e[1] * e[2] * e[3];

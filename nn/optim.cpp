@@ -87,7 +87,7 @@ void AdamT<T>::step(double grad_scale) {
   constexpr int64_t kStrip = 1024;
   for (size_t i = 0; i < params.size(); ++i) {
     const int64_t n = params[i]->grad.numel(), strips = (n + kStrip - 1) / kStrip;
-    const int blocks = int(std::min<int64_t>(strips, stream_blocks(n)));
+    const int blocks = std::max(1, int(std::min<int64_t>(strips, stream_blocks(n))));
     const int64_t span = (strips + blocks - 1) / blocks * kStrip;  // elements a block
     for_each_block(blocks, [&](int b) {
       for (int64_t s = b * span; s < std::min(n, (b + 1) * span); s += kStrip) {

@@ -91,6 +91,11 @@ TEST_CASE("permute of a batch it cuts into blocks is the same copy at 1 and 2 th
           }
     CHECK(wrong == 0);
   }
+  // An empty batch is an empty copy.
+  Tape<float> t;
+  const Tensor empty(Shape{0, h, w, c});
+  Var e = permute(t, t.leaf(empty), {0, 3, 1, 2});
+  CHECK(t.value(e).shape() == Shape{0, c, h, w});
 }
 
 TEST_CASE("permute refuses axes that are not a permutation of the input's axes, naming them") {
