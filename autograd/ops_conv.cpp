@@ -100,6 +100,14 @@ void for_each_filter_block(int begin, int end, F&& f) {
 __m512 halves(__m256 lo, __m256 hi) {
   return _mm512_insertf32x8(_mm512_castps256_ps512(lo), hi, 1);
 }
+// The 8 floats at lo and the 8 at hi as one vector, and back.
+__m512 load_halves(const float* lo, const float* hi) {
+  return halves(_mm256_loadu_ps(lo), _mm256_loadu_ps(hi));
+}
+void store_halves(float* lo, float* hi, __m512 v) {
+  _mm256_storeu_ps(lo, _mm512_extractf32x8_ps(v, 0));
+  _mm256_storeu_ps(hi, _mm512_extractf32x8_ps(v, 1));
+}
 
 constexpr int kPairs = 4;    // filter pairs per forward block (8 filters)
 constexpr int kRows512 = 4;  // output rows per forward block: 16 accumulators, 4 + 4 loads a tap
@@ -188,8 +196,7 @@ void direct_forward512(const ConvGeom& g, const float* xs, const float* pairs, c
     for (int q = 0; q < kPairs; ++q) {
       const int f = o0 + 2 * q;
       const __m512 y = relu ? _mm512_max_ps(acc[r][q], _mm512_setzero_ps()) : acc[r][q];
-      _mm256_storeu_ps(ys + (f * g.oh + oy + r) * kLanes, _mm512_extractf32x8_ps(y, 0));
-      _mm256_storeu_ps(ys + ((f + 1) * g.oh + oy + r) * kLanes, _mm512_extractf32x8_ps(y, 1));
+      store_halves(ys + (f * g.oh + oy + r) * kLanes, ys + ((f + 1) * g.oh + oy + r) * kLanes, y);
     }
 }
 #endif
@@ -265,8 +272,7 @@ void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* y, c
   __m512 acc[kDwPairs][kTaps512];
   for (int q = 0; q < kDwPairs; ++q)
     for (int t = 0; t < kTaps512; ++t)
-      acc[q][t] =
-          halves(_mm256_loadu_ps(lane(o0 + 2 * q, t)), _mm256_loadu_ps(lane(o0 + 2 * q + 1, t)));
+      acc[q][t] = load_halves(lane(o0 + 2 * q, t), lane(o0 + 2 * q + 1, t));
   for (int s = 0; s < count; ++s) {
     const int64_t e0 = int64_t(s) * op + o0 * g.oh * kLanes;
     const float* xs = x + int64_t(s) * chw;
@@ -283,8 +289,7 @@ void direct_weight_grad512(const ConvGeom& g, const float* dy, const float* y, c
   }
   for (int q = 0; q < kDwPairs; ++q)
     for (int t = 0; t < kTaps512; ++t) {
-      _mm256_storeu_ps(lane(o0 + 2 * q, t), _mm512_extractf32x8_ps(acc[q][t], 0));
-      _mm256_storeu_ps(lane(o0 + 2 * q + 1, t), _mm512_extractf32x8_ps(acc[q][t], 1));
+      store_halves(lane(o0 + 2 * q, t), lane(o0 + 2 * q + 1, t), acc[q][t]);
     }
 }
 
@@ -307,11 +312,8 @@ void direct_weight_grad3x3(const ConvGeom& g, const float* dy, const float* y, c
   __m512 acc[kDwPairs][kT], bias_acc[kDwPairs];
   for (int q = 0; q < kDwPairs; ++q) {
     for (int t = 0; t < kT; ++t)
-      acc[q][t] =
-          halves(_mm256_loadu_ps(lane(o0 + 2 * q, t)), _mm256_loadu_ps(lane(o0 + 2 * q + 1, t)));
-    if (Bias)
-      bias_acc[q] = halves(_mm256_loadu_ps(bias_lane(o0 + 2 * q)),
-                           _mm256_loadu_ps(bias_lane(o0 + 2 * q + 1)));
+      acc[q][t] = load_halves(lane(o0 + 2 * q, t), lane(o0 + 2 * q + 1, t));
+    if (Bias) bias_acc[q] = load_halves(bias_lane(o0 + 2 * q), bias_lane(o0 + 2 * q + 1));
   }
   __m512 d[kSide3][kDwPairs] = {};  // d[ky]: the pairs' dy at output row r - ky
   for (int s = 0; s < count; ++s) {
@@ -346,12 +348,10 @@ void direct_weight_grad3x3(const ConvGeom& g, const float* dy, const float* y, c
   }
   for (int q = 0; q < kDwPairs; ++q) {
     for (int t = 0; t < kT; ++t) {
-      _mm256_storeu_ps(lane(o0 + 2 * q, t), _mm512_extractf32x8_ps(acc[q][t], 0));
-      _mm256_storeu_ps(lane(o0 + 2 * q + 1, t), _mm512_extractf32x8_ps(acc[q][t], 1));
+      store_halves(lane(o0 + 2 * q, t), lane(o0 + 2 * q + 1, t), acc[q][t]);
     }
     if (Bias) {
-      _mm256_storeu_ps(bias_lane(o0 + 2 * q), _mm512_extractf32x8_ps(bias_acc[q], 0));
-      _mm256_storeu_ps(bias_lane(o0 + 2 * q + 1), _mm512_extractf32x8_ps(bias_acc[q], 1));
+      store_halves(bias_lane(o0 + 2 * q), bias_lane(o0 + 2 * q + 1), bias_acc[q]);
     }
   }
 }
