@@ -29,7 +29,7 @@ std::string self_exe() {
 }
 
 struct SweepArgs {
-  std::string presets = "cartpole-dqn", ks = "none,1,2,3,4,8", projections = "fixed";
+  std::string presets = "cartpole-dqn", ks = "none,1,2,3,4,8", projections = "fixed", inits = "qr";
   rl::SweepSpec spec;
   int jobs = 2;
   std::vector<std::string> grid;
@@ -48,7 +48,10 @@ void add_sweep_command(CLI::App& app) {
   sub->add_option("--projection", a->projections,
                   "Mode of the bottlenecked variants, or a comma list (fixed, trainable, gaussian)")
       ->capture_default_str();
-  sub->add_option("--init", a->spec.projection_init, "qr, svd or polar")->capture_default_str();
+  sub->add_option("--init", a->inits,
+                  "How a fixed or trainable B is drawn, or a comma list (qr, svd, polar); each but "
+                  "qr goes to <variant>+projection_init=<init>")
+      ->capture_default_str();
   sub->add_option("--steps", a->spec.steps, "Total env steps per run (default: the preset's)");
   sub->add_option("--set", a->spec.overrides, "Override a preset key in every run");
   sub->add_option("--grid", a->grid,
@@ -66,6 +69,7 @@ void add_sweep_command(CLI::App& app) {
     a->spec.presets = split_commas(a->presets);
     a->spec.ks = split_commas(a->ks);
     a->spec.projections = split_commas(a->projections);
+    a->spec.projection_inits = split_commas(a->inits);
     for (const std::string& g : a->grid) a->spec.grid.push_back(rl::parse_grid_axis(g));
     const std::string exe = self_exe();
     if (a->emit_slurm) {

@@ -315,16 +315,27 @@ json bottleneck_width(const Group& g) {
   return g.parsed.projection == "none" ? json(nullptr) : json(g.parsed.k);
 }
 
+// The setting whose baseline a setting's fixed variants are held against: a non-qr B's
+// setting ends in "projection_init=<init>" (rl/experiments/sweep.cpp), and the baseline, which
+// draws no B, runs in the setting without it.
+std::string baseline_setting(const std::string& setting) {
+  const size_t at = setting.rfind("projection_init=");
+  if (at == std::string::npos || (at > 0 && setting[at - 1] != '+')) return setting;
+  return setting.substr(0, at == 0 ? 0 : at - 1);
+}
+
 // k_min of one env and setting from its table rows.
 EnvKMin env_k_min(const std::string& env, const std::string& setting,
                   const std::vector<ReportRow>& table) {
   EnvKMin out{env, setting, std::nullopt, std::nullopt, "", 0};
   std::vector<KScore> fixed;
+  const std::string base = baseline_setting(setting);
   for (const ReportRow& r : table) {
-    if (r.env != env || r.setting != setting || (r.projection != "none" && r.projection != "fixed"))
-      continue;
-    if (r.projection == "none") out.baseline = r.iqm;
-    if (r.projection == "fixed") fixed.push_back({r.k, r.iqm});
+    const bool baseline = r.projection == "none" && r.setting == base;
+    const bool bottleneck = r.projection == "fixed" && r.setting == setting;
+    if (r.env != env || !(baseline || bottleneck)) continue;
+    if (baseline) out.baseline = r.iqm;
+    if (bottleneck) fixed.push_back({r.k, r.iqm});
     const int n = int(r.seeds.size());
     out.fewest_seeds = out.fewest_seeds == 0 ? n : std::min(out.fewest_seeds, n);
   }

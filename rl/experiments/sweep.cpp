@@ -114,7 +114,7 @@ void plan_cell(const SweepSpec& spec, SweepRun r, const std::vector<std::string>
   std::vector<std::string> sets = spec.overrides;
   sets.insert(sets.end(), setting.begin(), setting.end());
   ConfigRequest request{
-      r.preset, "", {"projection=" + r.projection, "projection_init=" + spec.projection_init}};
+      r.preset, "", {"projection=" + r.projection, "projection_init=" + r.projection_init}};
   if (r.projection != "none") request.overrides.push_back("k=" + std::to_string(r.k));
   if (spec.steps > 0) request.overrides.push_back("total_timesteps=" + std::to_string(spec.steps));
   request.overrides.insert(request.overrides.end(), sets.begin(), sets.end());
@@ -136,8 +136,8 @@ void plan_cell(const SweepSpec& spec, SweepRun r, const std::vector<std::string>
     SweepRun s = r;
     s.seed = seed;
     s.dir = run_dir(spec.out, s.env, s.variant, seed);
-    s.argv = {"train",  "--preset",           s.preset, "--projection",       s.projection,
-              "--init", spec.projection_init, "--seed", std::to_string(seed), "--out",
+    s.argv = {"train",  "--preset",        s.preset, "--projection",       s.projection,
+              "--init", s.projection_init, "--seed", std::to_string(seed), "--out",
               s.dir};
     if (s.projection != "none") s.argv.insert(s.argv.end(), {"--k", std::to_string(s.k)});
     if (spec.steps > 0) s.argv.insert(s.argv.end(), {"--steps", std::to_string(spec.steps)});
@@ -162,6 +162,22 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
       throw InputError(
           "sweep: --projection none is not a bottlenecked mode (the baseline is "
           "--k none); accepted: fixed, trainable, gaussian");
+  if (spec.projection_inits.empty())
+    throw InputError("sweep: no --init given; accepted: a comma list of qr, svd, polar");
+  for (size_t i = 0; i < spec.projection_inits.size(); ++i) {
+    const std::string& init = spec.projection_inits[i];
+    if (init != "qr" && init != "svd" && init != "polar")
+      throw InputError("sweep: --init '" + init + "' is not accepted; accepted: qr, svd, polar");
+    if (std::find(spec.projection_inits.begin(), spec.projection_inits.begin() + i, init) !=
+        spec.projection_inits.begin() + i)
+      throw InputError("sweep: --init lists '" + init + "' twice");
+  }
+  const bool draws_b = std::any_of(spec.projections.begin(), spec.projections.end(),
+                                   [](const std::string& p) { return p != "gaussian"; });
+  if (!draws_b && spec.projection_inits != std::vector<std::string>{"qr"})
+    throw InputError(
+        "sweep: --init has no effect with --projection gaussian (only fixed and trainable draw "
+        "an orthonormal B); leave it at qr");
   const auto settings = grid_settings(spec);
   std::vector<SweepRun> runs;
   for (const std::string& preset : spec.presets) {
@@ -180,7 +196,17 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
         }
         for (const std::string& projection : spec.projections) {
           cell.projection = projection;
-          plan_cell(spec, cell, setting_overrides, runs);
+          if (projection == "gaussian") {
+            plan_cell(spec, cell, setting_overrides, runs);
+            continue;
+          }
+          for (const std::string& init : spec.projection_inits) {
+            SweepRun drawn = cell;
+            drawn.projection_init = init;
+            if (init != "qr")
+              drawn.setting += (setting.empty() ? "" : "+") + ("projection_init=" + init);
+            plan_cell(spec, drawn, setting_overrides, runs);
+          }
         }
       }
     }
@@ -190,7 +216,7 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
 
 namespace {
 
-// One mode as a string (as sweep.json has always recorded it), several as a list.
+// One mode or init as a string (as sweep.json has always recorded it), several as a list.
 nlohmann::json projections_json(const std::vector<std::string>& modes) {
   return modes.size() == 1 ? nlohmann::json(modes[0]) : nlohmann::json(modes);
 }
@@ -206,7 +232,7 @@ nlohmann::json spec_json(const SweepSpec& s) {
                         {"ks", s.ks},
                         {"seeds", s.seeds},
                         {"projection", projections_json(s.projections)},
-                        {"projection_init", s.projection_init},
+                        {"projection_init", projections_json(s.projection_inits)},
                         {"overrides", s.overrides},
                         {"steps", s.steps}};
   // Only a sweep with a grid records one, so that a grid-less sweep.json stays as it was.

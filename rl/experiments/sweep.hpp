@@ -32,7 +32,9 @@ struct SweepSpec {
   std::vector<std::string> ks;       // "none" for the baseline, else integers
   int seeds = 10;                    // seeds 0 .. seeds-1
   std::vector<std::string> projections = {"fixed"};  // the modes of the non-baseline variants
-  std::string projection_init = "qr";
+  // How the fixed and trainable variants draw B (qr, svd, polar); each but qr is a setting of
+  // its variant ("+projection_init=svd"). The baseline and a Gaussian B draw none: once each.
+  std::vector<std::string> projection_inits = {"qr"};
   std::vector<std::string> overrides;  // key=value applied to every run
   std::vector<GridAxis> grid;          // hyperparameters swept besides k: every combination
   int64_t steps = 0;                   // total_timesteps override; 0 keeps the preset's
@@ -42,7 +44,8 @@ struct SweepSpec {
 
 struct SweepRun {
   std::string preset, env, variant, projection, dir;
-  std::string setting;  // its --grid values, "key=value[+key=value...]"; empty without a grid
+  std::string setting;  // its --grid values and a non-qr init, "key=value[+key=value...]"
+  std::string projection_init = "qr";
   int k = 0;            // 0 for the baseline
   int seed = 0;
   std::vector<std::string> argv;      // the `orthorl train` arguments that produce it

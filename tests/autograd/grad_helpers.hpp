@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <initializer_list>
+#include <vector>
 
 #include "autograd/gradcheck.hpp"
 #include "tensor/rng.hpp"
@@ -22,6 +24,11 @@ inline Tensor64 random_tensor(const Shape& s, uint64_t seed, double lo = -1, dou
     t[i] = v;
   }
   return t;
+}
+
+// A column vector (n x 1) of the given values.
+inline Tensor64 column(std::initializer_list<double> v) {
+  return Tensor64::from_values(Shape{int(v.size()), 1}, std::vector<double>(v));
 }
 
 // The one tolerance of the gradient tests.

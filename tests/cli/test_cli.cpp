@@ -292,6 +292,53 @@ TEST_CASE("a sweep whose grid cannot run is refused before any run starts") {
   CHECK(!fs::exists(out + "/CartPole-v1"));
 }
 
+TEST_CASE("a sweep over several --init trains each B once, and the report tables each") {
+  const std::string out = tmpdir("sweep_init");
+  REQUIRE(run({"sweep",
+               "--preset",
+               "cartpole-dqn",
+               "--k",
+               "none,2",
+               "--seeds",
+               "1",
+               "--init",
+               "qr,svd",
+               "--steps",
+               "2000",
+               "--set",
+               "learning_starts=500",
+               "--set",
+               "num_evals=2",
+               "--set",
+               "test_envs=4",
+               "--jobs",
+               "2",
+               "--quiet",
+               "--out",
+               out}) == 0);
+  const auto config = [&](const std::string& variant) {
+    return nlohmann::json::parse(
+        read_file(out + "/CartPole-v1/" + variant + "/seed0/config.json"))["config"];
+  };
+  CHECK(config("none")["projection_init"] == "qr");
+  CHECK(config("fixed-k2")["projection_init"] == "qr");
+  CHECK(config("fixed-k2+projection_init=svd")["projection_init"] == "svd");
+  CHECK(nlohmann::json::parse(read_file(out + "/sweep.json"))["projection_init"] ==
+        nlohmann::json::array({"qr", "svd"}));
+  REQUIRE(run({"report", out, "--no-plots", "--resamples", "100"}) == 0);
+  const nlohmann::json report = nlohmann::json::parse(read_file(out + "/report.json"));
+  std::vector<std::string> rows;
+  for (const auto& row : report["table"])
+    rows.push_back(row["variant"].get<std::string>() + "|" + row["setting"].get<std::string>());
+  CHECK(rows == std::vector<std::string>{"none|", "fixed-k2|",
+                                         "fixed-k2+projection_init=svd|projection_init=svd"});
+  // An SVD B is held against the one baseline, which draws no B.
+  const auto& k_min = report["k_min"];
+  REQUIRE(k_min.contains("CartPole-v1+projection_init=svd"));
+  CHECK(!k_min["CartPole-v1"]["baseline"].is_null());
+  CHECK(k_min["CartPole-v1+projection_init=svd"]["baseline"] == k_min["CartPole-v1"]["baseline"]);
+}
+
 TEST_CASE("a sweep with --grid runs each setting, and the report gives each its own k_min") {
   const std::string out = tmpdir("sweep_grid");
   const std::vector<std::string> sweep = {

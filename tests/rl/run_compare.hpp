@@ -64,4 +64,12 @@ rl::TrainResult check_resume_identical(Train train, const std::string& full, con
   return first;
 }
 
+// The last metrics row's value in `column` of a finished train() call.
+inline double last_metric(const rl::TrainResult& r, const std::string& column) {
+  for (size_t i = 0; i < r.columns.size(); ++i)
+    if (r.columns[i] == column) return r.metrics.back()[i];
+  FAIL("no column " << column);
+  return 0;
+}
+
 }  // namespace orthorl::testing

@@ -16,6 +16,7 @@ using namespace orthorl;
 using namespace orthorl::rl;
 using orthorl::testing::check_resume_identical;
 using orthorl::testing::check_same_run;
+using orthorl::testing::column;
 
 namespace {
 
@@ -36,10 +37,6 @@ PpoExperiment tiny_config() {
   c.run.checkpoint_every_evals = 1;
   c.network.encoder_width = 64;
   return c;
-}
-
-Tensor64 column(std::initializer_list<double> v) {
-  return Tensor64::from_values(Shape{int(v.size()), 1}, std::vector<double>(v));
 }
 
 }  // namespace

@@ -18,6 +18,8 @@ using namespace orthorl;
 using namespace orthorl::rl;
 using orthorl::testing::check_resume_identical;
 using orthorl::testing::check_same_run;
+using orthorl::testing::column;
+using orthorl::testing::last_metric;
 using orthorl::testing::state_without_wall;
 
 namespace {
@@ -42,17 +44,6 @@ PpoExperiment tiny_config() {
   c.network.head_width = 16;
   c.network.k = 4;
   return c;
-}
-
-Tensor64 column(std::initializer_list<double> v) {
-  return Tensor64::from_values(Shape{int(v.size()), 1}, std::vector<double>(v));
-}
-
-double last(const TrainResult& r, const std::string& name) {
-  for (size_t i = 0; i < r.columns.size(); ++i)
-    if (r.columns[i] == name) return r.metrics.back()[i];
-  FAIL("no column " << name);
-  return 0;
 }
 
 }  // namespace
@@ -118,8 +109,8 @@ TEST_CASE("a continuous PPO run gives identical bytes at 1 and 2 threads") {
   train_ppo(c, 3, {b});
   CHECK(r.status == "finished");
   CHECK(r.metrics.size() == 2);
-  CHECK(last(r, "unstable_steps") == 0);
-  CHECK(last(r, "action_std") > 0.5);
+  CHECK(last_metric(r, "unstable_steps") == 0);
+  CHECK(last_metric(r, "action_std") > 0.5);
   check_same_run(a, b);
   // The checkpoint holds the Gaussian's log_std and the observation normaliser.
   const std::string state = state_without_wall(a);
@@ -175,7 +166,7 @@ TEST_CASE("continuous PPO on HalfCheetah-v4 with a small budget runs far better 
     if (r.columns[i] == "train_return_mean") first = r.metrics.front()[i];
   // The training episodes of the last fifth of the run (the stochastic policy's returns).
   CHECK(first < -200);
-  CHECK(last(r, "train_return_mean") > 0);
+  CHECK(last_metric(r, "train_return_mean") > 0);
 }
 
 TEST_CASE("the MuJoCo PPO presets are registered, and PPO refuses what it cannot run") {

@@ -12,6 +12,7 @@ using namespace orthorl;
 using namespace orthorl::rl;
 using orthorl::testing::check_resume_identical;
 using orthorl::testing::check_same_run;
+using orthorl::testing::last_metric;
 
 namespace {
 
@@ -32,13 +33,6 @@ PqnExperiment tiny_config() {
   c.network.encoder_width = 32;
   c.algo.epsilon_decay = 0.5;
   return c;
-}
-
-double last(const TrainResult& r, const std::string& column) {
-  for (size_t i = 0; i < r.columns.size(); ++i)
-    if (r.columns[i] == column) return r.metrics.back()[i];
-  FAIL("no column " << column);
-  return 0;
 }
 
 }  // namespace
@@ -99,7 +93,7 @@ TEST_CASE("PQN on Breakout-MinAtar with a small budget scores far above the rand
   // A uniform-random policy averages 0.38 on Breakout-MinAtar (sticky 0.1, minimal actions;
   // tests/data/minatar_random_policy_reference.json), standard deviation 0.65. Seeds 0, 1 and 2
   // of this budget end at train returns 3.55, 2.18, 2.22 and eval returns 4.38, 3.41, 2.78.
-  CHECK(last(r, "train_return_mean") > 1.5);
+  CHECK(last_metric(r, "train_return_mean") > 1.5);
   CHECK(r.final_eval_return > 2.0);
 }
 

@@ -97,3 +97,43 @@ TEST_CASE("a --grid that cannot run is refused, naming what is accepted") {
   spec.grid = {parse_grid_axis("lr=fast")};
   CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("fast"), InputError);
 }
+
+TEST_CASE("a sweep over several --init draws each orthonormal B, a non-qr one as a setting") {
+  SweepSpec spec;
+  spec.presets = {"cartpole-dqn"};
+  spec.ks = {"none", "2"};
+  spec.seeds = 1;
+  spec.projections = {"fixed", "gaussian"};
+  spec.projection_inits = {"qr", "svd", "polar"};
+  spec.out = "sweep";
+  spec.grid = {parse_grid_axis("lr=1e-4")};
+  std::vector<std::string> variants;
+  const std::vector<SweepRun> runs = plan_sweep(spec);
+  for (const SweepRun& r : runs) variants.push_back(r.variant);
+  CHECK(variants == std::vector<std::string>{
+                        "none+lr=1e-4", "fixed-k2+lr=1e-4", "fixed-k2+lr=1e-4+projection_init=svd",
+                        "fixed-k2+lr=1e-4+projection_init=polar", "gaussian-k2+lr=1e-4"});
+  const auto init_of = [](const SweepRun& r) {
+    for (size_t i = 0; i + 1 < r.argv.size(); ++i)
+      if (r.argv[i] == "--init") return r.argv[i + 1];
+    return std::string("(none)");
+  };
+  CHECK(init_of(runs[0]) == "qr");
+  CHECK(init_of(runs[1]) == "qr");
+  CHECK(init_of(runs[2]) == "svd");
+  CHECK(runs[2].setting == "lr=1e-4+projection_init=svd");
+  CHECK(init_of(runs[3]) == "polar");
+  CHECK(init_of(runs[4]) == "qr");
+
+  spec.projection_inits = {"qr", "cholesky"};
+  CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("accepted: qr, svd, polar"),
+                       orthorl::InputError);
+  spec.projection_inits = {"svd", "svd"};
+  CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("'svd' twice"), orthorl::InputError);
+  spec.projection_inits = {};
+  CHECK_THROWS_AS(plan_sweep(spec), orthorl::InputError);
+  spec.projections = {"gaussian"};
+  spec.projection_inits = {"svd"};
+  CHECK_THROWS_WITH_AS(plan_sweep(spec), doctest::Contains("no effect with --projection gaussian"),
+                       orthorl::InputError);
+}
