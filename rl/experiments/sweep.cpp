@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nn/ortho_projection.hpp"
 #include "rl/core/run_layout.hpp"
 #include "rl/core/run_lock.hpp"
 #include "rl/core/signals.hpp"
@@ -166,8 +167,11 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
     throw InputError("sweep: no --init given; accepted: a comma list of qr, svd, polar");
   for (size_t i = 0; i < spec.projection_inits.size(); ++i) {
     const std::string& init = spec.projection_inits[i];
-    if (init != "qr" && init != "svd" && init != "polar")
-      throw InputError("sweep: --init '" + init + "' is not accepted; accepted: qr, svd, polar");
+    try {
+      nn::parse_projection_init(init);
+    } catch (const InputError& e) {
+      throw InputError(std::string("sweep: --init: ") + e.what());
+    }
     if (std::find(spec.projection_inits.begin(), spec.projection_inits.begin() + i, init) !=
         spec.projection_inits.begin() + i)
       throw InputError("sweep: --init lists '" + init + "' twice");
