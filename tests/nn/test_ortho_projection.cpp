@@ -25,6 +25,26 @@ TEST_CASE("every init gives B^T B = I to 1e-12 in float64 and 1e-6 in float32") 
   }
 }
 
+TEST_CASE("the three inits of one seed span one subspace and differ by a rotation of it") {
+  // QR, SVD and polar orthonormalise the same Gaussian draw G, so each B spans col(G): the
+  // projector B B^T is the same, and B_svd = B_qr R for an orthogonal k x k R that is not I.
+  const int d = 64, k = 18;
+  const auto draw = [&](ProjectionInit init) {
+    Rng r(13);
+    return linalg::Mat<double>(orthonormal_basis(d, k, init, r).mat());
+  };
+  const linalg::Mat<double> qr = draw(ProjectionInit::kQr);
+  for (auto init : {ProjectionInit::kSvd, ProjectionInit::kPolar}) {
+    CAPTURE(to_string(init));
+    const linalg::Mat<double> b = draw(init);
+    CHECK((b * b.transpose() - qr * qr.transpose()).cwiseAbs().maxCoeff() < 1e-12);
+    const linalg::Mat<double> rot = qr.transpose() * b;
+    CHECK((rot.transpose() * rot - linalg::Mat<double>::Identity(k, k)).cwiseAbs().maxCoeff() <
+          1e-12);
+    CHECK((b - qr).cwiseAbs().maxCoeff() > 0.1);
+  }
+}
+
 TEST_CASE("the projection computes h = B^T z for each row and its gradient matches") {
   Rng rng(12);
   OrthoProjectionT<double> p(8, 3, ProjectionMode::kTrainable, ProjectionInit::kQr, rng);
