@@ -2,7 +2,8 @@
 """Plots of a sweep's report: python3 tools/plot_report.py SWEEP_DIR.
 
 Reads SWEEP_DIR/report.json (written by `orthorl report`, layout in rl/report.hpp) and writes
-into SWEEP_DIR, one panel per env (per env and setting for a sweep with --grid):
+into SWEEP_DIR, one panel per env (per env and setting for a sweep with --grid; a non-QR
+B, `--init svd` or `polar`, in its baseline's panel):
   learning_curves.png   IQM eval return over env steps, 95% CI bands, one line per variant
   final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band,
                         the recovery bar (the threshold a fixed k's IQM must reach) and each
@@ -34,22 +35,41 @@ def values(xs):
     return np.array([np.nan if x is None else x for x in xs], dtype=float)
 
 
+INITS = ["qr", "svd", "polar"]
+
+
+def split_init(setting):
+    """(the setting without its init, the init): a non-QR B's setting ends in
+    "projection_init=<init>" (`orthorl sweep --init`), drawn in the panel of its baseline."""
+    head, sep, init = setting.rpartition("projection_init=")
+    if not sep or (head and not head.endswith("+")):
+        return setting, "qr"
+    return head[:-1], init
+
+
+def init_of(c):
+    return split_init(c.get("setting", ""))[1]
+
+
 def label(c):
-    return "none (baseline)" if c["projection"] == "none" else c["variant"].split("+")[0]
+    if c["projection"] == "none":
+        return "none (baseline)"
+    base = c["variant"].split("+")[0]
+    return base if init_of(c) == "qr" else "%s %s" % (base, init_of(c))
 
 
 def cells(report):
     """The panels: (env, setting) in table order; setting is "" without a --grid."""
     out = []
     for r in report["table"]:
-        cell = (r["env"], r.get("setting", ""))
+        cell = (r["env"], split_init(r.get("setting", ""))[0])
         if cell not in out:
             out.append(cell)
     return out
 
 
 def in_cell(items, cell):
-    return [c for c in items if (c["env"], c.get("setting", "")) == cell]
+    return [c for c in items if (c["env"], split_init(c.get("setting", ""))[0]) == cell]
 
 
 def title(cell):
@@ -57,15 +77,16 @@ def title(cell):
 
 
 def styles(curves):
-    """Baseline black; variants along a colour map by k; trainable dashed, gaussian dotted."""
-    ks = sorted({c["k"] for c in curves if c["k"] is not None})
+    """Baseline black; variants along a colour map by k (then init); trainable dashed, gaussian
+    dotted."""
+    ks = sorted({(c["k"], INITS.index(init_of(c))) for c in curves if c["k"] is not None})
     cmap = plt.get_cmap("viridis")
     out = {}
     for c in curves:
         if c["projection"] == "none":
             out[c["variant"]] = dict(color="black", linestyle="-", linewidth=2.0)
             continue
-        shade = ks.index(c["k"]) / max(1, len(ks) - 1)
+        shade = ks.index((c["k"], INITS.index(init_of(c)))) / max(1, len(ks) - 1)
         line = {"fixed": "-", "trainable": "--", "gaussian": ":"}.get(c["projection"], "-.")
         out[c["variant"]] = dict(color=cmap(0.9 * shade), linestyle=line, linewidth=1.5)
     return out
@@ -135,13 +156,18 @@ def plot_final_vs_k(report, path):
             ax.axhline(b["iqm"], color="black", linewidth=1.5, label="none (baseline)")
             ax.axhspan(b["ci_low"], b["ci_high"], color="black", alpha=0.12, linewidth=0)
         ks = sorted({r["k"] for r in rows if r["k"] is not None})
-        for projection in sorted({r["projection"] for r in rows} - {"none"}):
-            pr = sorted((r for r in rows if r["projection"] == projection), key=lambda r: r["k"])
+        lines = sorted({(r["projection"], INITS.index(init_of(r))) for r in rows
+                        if r["projection"] != "none"})
+        for projection, init in lines:
+            pr = sorted((r for r in rows
+                         if (r["projection"], INITS.index(init_of(r))) == (projection, init)),
+                        key=lambda r: r["k"])
             k = np.array([r["k"] for r in pr], dtype=float)
             mid = np.array([r["iqm"] for r in pr])
             err = np.array([[r["iqm"] - r["ci_low"] for r in pr],
                             [r["ci_high"] - r["iqm"] for r in pr]])
-            ax.errorbar(k, mid, yerr=err, marker="o", capsize=3, label=projection)
+            name = projection if init == 0 else "%s %s" % (projection, INITS[init])
+            ax.errorbar(k, mid, yerr=err, marker="o", capsize=3, label=name)
         # The recovery bar, and which fixed k clear it (both rules: report.json "recovery_rule").
         rule = report["k_min"].get(cell[0] + ("+" + cell[1] if cell[1] else ""), {})
         if rule.get("threshold") is not None:

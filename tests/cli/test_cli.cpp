@@ -325,8 +325,13 @@ TEST_CASE("a sweep over several --init trains each B once, and the report tables
   CHECK(config("fixed-k2+projection_init=svd")["projection_init"] == "svd");
   CHECK(nlohmann::json::parse(read_file(out + "/sweep.json"))["projection_init"] ==
         nlohmann::json::array({"qr", "svd"}));
-  REQUIRE(run({"report", out, "--no-plots", "--resamples", "100"}) == 0);
+  REQUIRE(run({"report", out, "--resamples", "100"}) == 0);
   const nlohmann::json report = nlohmann::json::parse(read_file(out + "/report.json"));
+  // The SVD B is drawn in its baseline's panel: one panel (500 px, the PNG header's width).
+  const std::string png = read_file(out + "/learning_curves.png");
+  REQUIRE(png.size() > 24);
+  const auto byte = [&](int i) { return uint32_t(uint8_t(png[size_t(i)])); };
+  CHECK((byte(16) << 24 | byte(17) << 16 | byte(18) << 8 | byte(19)) == 500);
   std::vector<std::string> rows;
   for (const auto& row : report["table"])
     rows.push_back(row["variant"].get<std::string>() + "|" + row["setting"].get<std::string>());
