@@ -2,8 +2,8 @@
 """Plots of a sweep's report: python3 tools/plot_report.py SWEEP_DIR.
 
 Reads SWEEP_DIR/report.json (written by `orthorl report`, layout in rl/report.hpp) and writes
-into SWEEP_DIR, one panel per env (per env and setting for a sweep with --grid; a non-QR
-B, `--init svd` or `polar`, in its baseline's panel):
+into SWEEP_DIR, one panel per env (per env and setting for a sweep with --grid, unless
+--overlay; a non-QR B, `--init svd` or `polar`, in its baseline's panel):
   learning_curves.png   IQM eval return over env steps, 95% CI bands, one line per variant
   final_iqm_vs_k.png    final IQM against k per projection, with the baseline's IQM and band,
                         the recovery bar (the threshold a fixed k's IQM must reach) and each
@@ -51,42 +51,59 @@ def init_of(c):
     return split_init(c.get("setting", ""))[1]
 
 
-def label(c):
+def setting_of(c):
+    return split_init(c.get("setting", ""))[0]
+
+
+def label(c, overlay=False):
     if c["projection"] == "none":
-        return "none (baseline)"
-    base = c["variant"].split("+")[0]
-    return base if init_of(c) == "qr" else "%s %s" % (base, init_of(c))
+        text = "none (baseline)"
+    else:
+        base = c["variant"].split("+")[0]
+        text = base if init_of(c) == "qr" else "%s %s" % (base, init_of(c))
+    return text + (" " + setting_of(c) if overlay and setting_of(c) else "")
 
 
-def cells(report):
-    """The panels: (env, setting) in table order; setting is "" without a --grid."""
+def cells(report, overlay=False):
+    """The panels: (env, setting) in table order, setting "" without a --grid; with overlay,
+    (env, None): every setting of the env in one panel."""
     out = []
     for r in report["table"]:
-        cell = (r["env"], split_init(r.get("setting", ""))[0])
+        cell = (r["env"], None if overlay else setting_of(r))
         if cell not in out:
             out.append(cell)
     return out
 
 
 def in_cell(items, cell):
-    return [c for c in items if (c["env"], split_init(c.get("setting", ""))[0]) == cell]
+    return [c for c in items
+            if c["env"] == cell[0] and cell[1] in (None, setting_of(c))]
 
 
 def title(cell):
     return cell[0] + (" [%s]" % cell[1] if cell[1] else "")
 
 
-def styles(curves):
-    """Baseline black; variants along a colour map by k (then init); trainable dashed, gaussian
+def styles(curves, overlay=False):
+    """The baseline black (with overlay, only that of no setting); the other curves along a
+    colour map by setting (in table order), then k, then init; trainable dashed, gaussian
     dotted."""
-    ks = sorted({(c["k"], INITS.index(init_of(c))) for c in curves if c["k"] is not None})
+    settings = list(dict.fromkeys(setting_of(c) for c in curves))
+
+    def black(c):
+        return c["projection"] == "none" and not (overlay and setting_of(c))
+
+    def order(c):
+        return (settings.index(setting_of(c)), c["k"] or 0, INITS.index(init_of(c)))
+
+    ks = sorted({order(c) for c in curves if not black(c)})
     cmap = plt.get_cmap("viridis")
     out = {}
     for c in curves:
-        if c["projection"] == "none":
+        if black(c):
             out[c["variant"]] = dict(color="black", linestyle="-", linewidth=2.0)
             continue
-        shade = ks.index((c["k"], INITS.index(init_of(c)))) / max(1, len(ks) - 1)
+        shade = ks.index(order(c)) / max(1, len(ks) - 1)
         line = {"fixed": "-", "trainable": "--", "gaussian": ":"}.get(c["projection"], "-.")
         out[c["variant"]] = dict(color=cmap(0.9 * shade), linestyle=line, linewidth=1.5)
     return out
@@ -97,14 +114,14 @@ def panels(n):
     return fig, axes[0]
 
 
-def plot_curves(report, key, ylabel, path, ylim=None, scale=None, log=False):
+def plot_curves(report, key, ylabel, path, ylim=None, scale=None, log=False, overlay=False):
     """One panel per cell; scale(c) multiplies a curve's values (and sets a log2 axis); log
     sets a log10 axis."""
-    grid = cells(report)
+    grid = cells(report, overlay)
     fig, axes = panels(len(grid))
     for ax, cell in zip(axes, grid):
         curves = in_cell(report["curves"], cell)
-        style = styles(curves)
+        style = styles(curves, overlay)
         for c in curves:
             x = values(c["env_steps"])
             y = c[key]
@@ -112,7 +129,7 @@ def plot_curves(report, key, ylabel, path, ylim=None, scale=None, log=False):
             if scale:
                 mid, lo, hi = mid * scale(c), lo * scale(c), hi * scale(c)
             s = style[c["variant"]]
-            ax.plot(x, mid, label="%s (n=%d)" % (label(c), c["n_seeds"]), **s)
+            ax.plot(x, mid, label="%s (n=%d)" % (label(c, overlay), c["n_seeds"]), **s)
             ax.fill_between(x, lo, hi, color=s["color"], alpha=0.15, linewidth=0)
         ax.set_title(title(cell))
         ax.set_xlabel("env steps")
@@ -130,14 +147,14 @@ def plot_curves(report, key, ylabel, path, ylim=None, scale=None, log=False):
     plt.close(fig)
 
 
-def plot_effective_rank(report, path):
+def plot_effective_rank(report, path, overlay=False):
     """k_eff = normalised rank x width when report.json has every width; else the normalised."""
     if all(c.get("bottleneck_width") for c in report["curves"]):
         plot_curves(report, "normalized_effective_rank", "IQM effective rank k_eff of h", path,
-                    scale=lambda c: c["bottleneck_width"])
+                    scale=lambda c: c["bottleneck_width"], overlay=overlay)
     else:
         plot_curves(report, "normalized_effective_rank", "IQM normalised effective rank", path,
-                    ylim=(0, 1.05))
+                    ylim=(0, 1.05), overlay=overlay)
 
 
 def has_feature_norms(report):
@@ -205,7 +222,12 @@ def main(argv):
                "feature_norms.png into SWEEP_DIR.")
     parser.add_argument("sweep", metavar="SWEEP_DIR",
                         help="a sweep directory holding report.json (from `orthorl report`)")
-    sweep = parser.parse_args(argv[1:]).sweep
+    parser.add_argument("--overlay", action="store_true",
+                        help="draw every --grid setting of an env in one panel of the curve "
+                             "plots (learning curves, effective rank, feature norms), each "
+                             "curve labelled by its setting")
+    args = parser.parse_args(argv[1:])
+    sweep, overlay = args.sweep, args.overlay
     report_path = os.path.join(sweep, "report.json")
     if not os.path.exists(report_path):
         sys.stderr.write("plot_report.py: %s is missing: run `orthorl report %s` first\n"
@@ -216,11 +238,12 @@ def main(argv):
     written = []
     for name, draw in [
         ("learning_curves.png",
-         lambda p: plot_curves(report, "eval_return", "IQM eval return", p)),
+         lambda p: plot_curves(report, "eval_return", "IQM eval return", p, overlay=overlay)),
         ("final_iqm_vs_k.png", lambda p: plot_final_vs_k(report, p)),
-        ("effective_rank.png", lambda p: plot_effective_rank(report, p)),
+        ("effective_rank.png", lambda p: plot_effective_rank(report, p, overlay)),
         ("feature_norms.png",
-         lambda p: plot_curves(report, "h_norm", "IQM mean ||h|| (log)", p, log=True)),
+         lambda p: plot_curves(report, "h_norm", "IQM mean ||h|| (log)", p, log=True,
+                               overlay=overlay)),
     ]:
         if name == "feature_norms.png" and not has_feature_norms(report):
             continue

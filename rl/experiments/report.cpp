@@ -56,6 +56,41 @@ struct Group {
 // Table order: env, setting, then the baseline, then projection and k.
 using GroupKey = std::tuple<std::string, std::string, bool, std::string, int>;
 
+// Settings in the order of their values, axis by axis ("key=value+key=value"): numbers
+// numerically (encoder_width=64 before 128) and before words, words as text.
+bool setting_less(std::string_view a, std::string_view b) {
+  while (!a.empty() && !b.empty()) {
+    const std::string_view pa = a.substr(0, a.find('+')), pb = b.substr(0, b.find('+'));
+    if (pa != pb) {
+      const size_t ea = pa.find('='), eb = pb.find('=');
+      if (pa.substr(0, ea) != pb.substr(0, eb)) return pa < pb;
+      const std::string_view va = pa.substr(ea + 1), vb = pb.substr(eb + 1);
+      const auto number = [](std::string_view v, double& x) {
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+        return ec == std::errc() && end == v.data() + v.size();
+      };
+      double x = 0, y = 0;
+      const bool nx = number(va, x), ny = number(vb, y);
+      if (nx != ny) return nx;
+      if (nx && x != y) return x < y;
+      return va < vb;
+    }
+    a.remove_prefix(std::min(a.size(), pa.size() + 1));
+    b.remove_prefix(std::min(b.size(), pb.size() + 1));
+  }
+  return a.size() < b.size();
+}
+
+struct GroupLess {
+  bool operator()(const GroupKey& a, const GroupKey& b) const {
+    if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) < std::get<0>(b);
+    if (std::get<1>(a) != std::get<1>(b)) return setting_less(std::get<1>(a), std::get<1>(b));
+    return std::tie(std::get<2>(a), std::get<3>(a), std::get<4>(a)) <
+           std::tie(std::get<2>(b), std::get<3>(b), std::get<4>(b));
+  }
+};
+using Groups = std::map<GroupKey, Group, GroupLess>;
+
 // "none" -> (none, 0); "<projection>-k<k>" -> (projection, k); either followed by
 // "+<setting>"; anything else is not a variant.
 std::optional<Variant> parse_variant(const std::string& name) {
@@ -194,7 +229,7 @@ std::vector<fs::path> sorted_subdirs(const fs::path& dir) {
 // none are) and adding each variant seen to `seen`; a run whose (env, variant, seed) an earlier
 // directory already gave is refused, naming both (`from` holds where each came from).
 void scan_sweep(const std::string& sweep, const std::vector<std::string>& variants, Report& report,
-                std::map<GroupKey, Group>& groups, std::map<std::string, std::string>& from,
+                Groups& groups, std::map<std::string, std::string>& from,
                 std::set<std::string>& seen) {
   ORTHORL_CHECK_INPUT(fs::is_directory(sweep), "report: sweep directory '" + sweep +
                                                    "' does not exist or is not a directory");
@@ -351,8 +386,7 @@ EnvKMin env_k_min(const std::string& env, const std::string& setting,
 }
 
 // {variant: runs x tasks} over the envs in order and the seeds finished in all of them.
-json rliable_scores(const std::map<GroupKey, Group>& groups, const std::vector<std::string>& envs,
-                    json& meta) {
+json rliable_scores(const Groups& groups, const std::vector<std::string>& envs, json& meta) {
   std::map<std::string, std::map<std::string, const Group*>> by_variant;  // variant -> env -> group
   for (const auto& [key, g] : groups) by_variant[g.variant][g.env] = &g;
   json scores = json::object();
@@ -395,7 +429,7 @@ Report write_report(const std::vector<std::string>& sweep_dirs, const std::strin
   ORTHORL_CHECK_INPUT(!sweep_dirs.empty(), "report: no sweep directory given");
   Report report;
   report.variants = options.variants;
-  std::map<GroupKey, Group> groups;
+  Groups groups;
   std::map<std::string, std::string> from;
   std::set<std::string> seen;
   for (const std::string& dir : sweep_dirs)

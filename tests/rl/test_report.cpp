@@ -378,18 +378,18 @@ TEST_CASE("a sweep with a --grid setting reports each setting apart, with its ow
       write_run(dir.str(), "CartPole-v1", variant, seed, s[seed]);
   const Report r = write_report(dir.str(), fast_options());
   REQUIRE(r.table.size() == 6);
-  // Settings in byte order, each with its baseline first.
-  CHECK(r.table[0].variant == "none+lr=1e-3");
-  CHECK(r.table[0].setting == "lr=1e-3");
+  // Settings in the order of their values (1e-4 before 1e-3), each with its baseline first.
+  CHECK(r.table[0].variant == "none+lr=1e-4");
+  CHECK(r.table[0].setting == "lr=1e-4");
   CHECK(r.table[0].projection == "none");
-  CHECK(r.table[1].variant == "fixed-k2+lr=1e-3");
+  CHECK(r.table[1].variant == "fixed-k2+lr=1e-4");
   CHECK(r.table[1].k == 2);
-  CHECK(r.table[3].setting == "lr=1e-4");
+  CHECK(r.table[3].setting == "lr=1e-3");
   REQUIRE(r.k_min.size() == 2);
-  CHECK(r.k_min[0].setting == "lr=1e-3");
-  CHECK(r.k_min[0].k_min == 4);
-  CHECK(r.k_min[1].setting == "lr=1e-4");
-  CHECK(r.k_min[1].k_min == 2);
+  CHECK(r.k_min[0].setting == "lr=1e-4");
+  CHECK(r.k_min[0].k_min == 2);
+  CHECK(r.k_min[1].setting == "lr=1e-3");
+  CHECK(r.k_min[1].k_min == 4);
   const std::string text = format_report(r);
   CHECK(text.find("setting") != std::string::npos);
   CHECK(text.find("k_min CartPole-v1+lr=1e-3: 4") != std::string::npos);
@@ -398,11 +398,27 @@ TEST_CASE("a sweep with a --grid setting reports each setting apart, with its ow
   const json j = json::parse(read_file(dir.str() + "/report.json"));
   CHECK(j["k_min"]["CartPole-v1+lr=1e-4"]["k_min"] == 2);
   CHECK(j["k_min"]["CartPole-v1+lr=1e-4"]["setting"] == "lr=1e-4");
-  CHECK(j["table"][0]["setting"] == "lr=1e-3");
-  CHECK(j["curves"][5]["setting"] == "lr=1e-4");
+  CHECK(j["table"][0]["setting"] == "lr=1e-4");
+  CHECK(j["curves"][5]["setting"] == "lr=1e-3");
   // A grid-less sweep's table has no setting column.
   TempDir plain("grid_plain");
   write_sweep(plain.str());
   CHECK(format_report(write_report(plain.str(), fast_options())).find("setting") ==
         std::string::npos);
+}
+
+TEST_CASE("a report orders settings by value: numbers numerically, then words, axis by axis") {
+  TempDir dir("grid_order");
+  write_text(dir.str() + "/sweep.json", "{}\n");
+  for (const char* setting :
+       {"encoder_width=1024", "encoder_width=wide", "encoder_width=64", "encoder_width=128",
+        "encoder_width=64+lr=1e-3", "encoder_width=64+lr=1e-4", "activation=tanh"})
+    write_run(dir.str(), "CartPole-v1", std::string("fixed-k2+") + setting, 0, 100);
+  const Report r = write_report(dir.str(), fast_options());
+  std::vector<std::string> settings;
+  for (const auto& row : r.table) settings.push_back(row.setting);
+  CHECK(settings == std::vector<std::string>{"activation=tanh", "encoder_width=64",
+                                             "encoder_width=64+lr=1e-4", "encoder_width=64+lr=1e-3",
+                                             "encoder_width=128", "encoder_width=1024",
+                                             "encoder_width=wide"});
 }
